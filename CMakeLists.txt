@@ -1,0 +1,47 @@
+# spoutflow: Euler-Lagrange particles in a spout-fluid bed with a draft tube (Kokkos).
+cmake_minimum_required(VERSION 3.16)
+project(spoutflow VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# C++17 is the floor; a Kokkos that asks for more (5.x: C++20) raises it through its target.
+set(CMAKE_CXX_STANDARD 17 CACHE STRING "C++ standard (17 or higher)")
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SPOUTFLOW_BUILD_TESTS "Build the Catch2 tests" ON)
+option(SPOUTFLOW_BUILD_PERF "Build the benchmarks in perf/" ON)
+option(SPOUTFLOW_WERROR "Treat warnings as errors" OFF)
+
+# Kokkos: a user's own (-DKokkos_ROOT=...) wins; otherwise the one tools/bootstrap.sh built.
+set(_spoutflow_kokkos_cache "$ENV{HOME}/.cache/spoutflow/kokkos-3.4.01-openmp")
+if(DEFINED ENV{SPOUTFLOW_CACHE})
+  set(_spoutflow_kokkos_cache "$ENV{SPOUTFLOW_CACHE}/kokkos-3.4.01-openmp")
+endif()
+find_package(Kokkos REQUIRED HINTS "${_spoutflow_kokkos_cache}")
+message(STATUS "spoutflow: Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}; devices: ${Kokkos_DEVICES}")
+if(NOT "OPENMP" IN_LIST Kokkos_DEVICES)
+  message(WARNING "spoutflow: this Kokkos has no OpenMP backend; kernels will run on one thread. "
+                  "Run tools/bootstrap.sh to build Kokkos with OpenMP.")
+endif()
+
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(spoutflow_warnings INTERFACE)
+target_compile_options(spoutflow_warnings INTERFACE -Wall -Wextra
+  $<$<BOOL:${SPOUTFLOW_WERROR}>:-Werror>)
+
+add_subdirectory(common)
+add_subdirectory(geometry)
+add_subdirectory(kernels)
+add_subdirectory(src)
+if(SPOUTFLOW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPOUTFLOW_BUILD_PERF)
+  add_subdirectory(perf)
+endif()

@@ -1,0 +1,66 @@
+// kokkos_compat.hpp: every difference between Kokkos 3.4, 4.x and 5.x that spoutflow meets,
+// in one place (math namespace, initialization settings, thread-count flag, profiling regions).
+#pragma once
+#include <Kokkos_Core.hpp>
+#include <string>
+
+#ifndef KOKKOS_VERSION
+#error "spoutflow needs Kokkos (KOKKOS_VERSION undefined)"
+#endif
+
+namespace spoutflow::kmath {
+// 3.4 has only Kokkos::Experimental::{sqrt,exp,...}; 3.7 moved them to Kokkos::; 4.0 dropped
+// the Experimental aliases. min/max/abs are written out here: 3.4 has no floating versions.
+#if KOKKOS_VERSION >= 30700
+using Kokkos::sqrt; using Kokkos::exp; using Kokkos::expm1; using Kokkos::pow;
+using Kokkos::atan2; using Kokkos::cos; using Kokkos::sin; using Kokkos::log;
+using Kokkos::isfinite; using Kokkos::cbrt; using Kokkos::hypot;
+#else
+using Kokkos::Experimental::sqrt; using Kokkos::Experimental::exp; using Kokkos::Experimental::expm1;
+using Kokkos::Experimental::pow; using Kokkos::Experimental::atan2; using Kokkos::Experimental::cos;
+using Kokkos::Experimental::sin; using Kokkos::Experimental::log; using Kokkos::Experimental::isfinite;
+using Kokkos::Experimental::cbrt; using Kokkos::Experimental::hypot;
+#endif
+template <class T> KOKKOS_INLINE_FUNCTION constexpr T min(T a, T b) { return b < a ? b : a; }
+template <class T> KOKKOS_INLINE_FUNCTION constexpr T max(T a, T b) { return a < b ? b : a; }
+template <class T> KOKKOS_INLINE_FUNCTION constexpr T abs(T a) { return a < T(0) ? -a : a; }
+template <class T> KOKKOS_INLINE_FUNCTION constexpr T clamp(T a, T lo, T hi) { return a < lo ? lo : (hi < a ? hi : a); }
+}  // namespace spoutflow::kmath
+
+namespace spoutflow::compat {
+
+// The command-line flag that sets the host thread count (3.4: --kokkos-threads).
+inline std::string num_threads_flag(int n) {
+#if KOKKOS_VERSION >= 30700
+  return "--kokkos-num-threads=" + std::to_string(n);
+#else
+  return "--kokkos-threads=" + std::to_string(n);
+#endif
+}
+
+// Kokkos 3.4 has no Kokkos::Profiling::ScopedRegion.
+class ScopedRegion {
+ public:
+  explicit ScopedRegion(const std::string& name) { Kokkos::Profiling::pushRegion(name); }
+  ~ScopedRegion() { Kokkos::Profiling::popRegion(); }
+  ScopedRegion(const ScopedRegion&) = delete;
+  ScopedRegion& operator=(const ScopedRegion&) = delete;
+};
+
+inline int concurrency() {
+#if KOKKOS_VERSION >= 40000
+  return Kokkos::DefaultExecutionSpace().concurrency();
+#else
+  return Kokkos::DefaultExecutionSpace::concurrency();
+#endif
+}
+
+inline int host_concurrency() {
+#if KOKKOS_VERSION >= 40000
+  return Kokkos::DefaultHostExecutionSpace().concurrency();
+#else
+  return Kokkos::DefaultHostExecutionSpace::concurrency();
+#endif
+}
+
+}  // namespace spoutflow::compat

@@ -1,0 +1,157 @@
+// particle_push.hpp: one time step for every particle: gas sampling, drag and body force,
+// integration along the analytic segment, and wall impacts found on the path itself.
+//
+// Impact detection (DESIGN 5.3, RELIABILITY 1-3): the step's path is sphere-traced against the
+// SDF. From a point with clearance g = phi - r the particle cannot touch a wall for g / V_max
+// seconds, V_max the largest speed on the segment; when g is below a small fraction of r the
+// trace still advances by that fraction (far less than any wall thickness, so no wall can be
+// crossed unseen). A step ending in a wall is bisected to the contact time, the wall model turns
+// the velocity, and a new segment starts from the contact point for the rest of the step.
+// A bounded number of impacts and trace steps per particle-step keeps the loop finite; a
+// particle out of budget stays at its last safe point (counted as `truncated`). Every position
+// stored satisfies phi(x) >= r, evaluated with the same Real the kernel uses.
+#pragma once
+#include <cstdint>
+#include "drag_laws.hpp"
+#include "int_sum_reducer.hpp"
+#include "integrators.hpp"
+#include "particle_store.hpp"
+#include "spout_bed.hpp"
+
+namespace spoutflow {
+
+template <class Real>
+struct PushParams {
+  Real dt;                 // s
+  Vec3<Real> accel;        // body acceleration g (1 - rho_g/rho_p), m/s^2
+  Real particle_density;   // kg/m^3
+  Fluid<Real> fluid;
+  Real contact_tol = Real(1e-6);   // contact located to this fraction of the radius
+  Real min_advance = Real(0.2);    // least trace advance, as a fraction of the radius
+  int max_impacts = 32;            // impacts resolved per particle-step
+  int max_trace = 512;             // SDF evaluations per particle-step
+  Real max_speed = Real(1e4);      // m/s; faster is a numerical failure (30 x the speed of sound)
+};
+
+template <class Real> constexpr Real default_contact_tol() { return sizeof(Real) == 4 ? Real(2e-4) : Real(1e-6); }
+
+// Layout of the per-step tally (all exact integer sums).
+namespace tally {
+constexpr int impacts = 0;                   // [num_walls] impacts per wall
+constexpr int speed_sum = num_walls;         // [num_walls] sum of |v_n| before impact, units of speed_unit
+constexpr int truncated = 2 * num_walls;     // particle-steps that ran out of impact/trace budget
+constexpr int errors = 2 * num_walls + 1;    // particles that became non-finite this step
+constexpr int resting = 2 * num_walls + 2;   // resting/sliding contacts (no rebound)
+constexpr int size = 2 * num_walls + 3;
+constexpr double speed_unit = 1e-6;          // m/s
+}  // namespace tally
+using PushTally = IntArray<tally::size>;
+
+template <class Exec, class Real, class Mem, class Drag, class Integrator, class Gas, class Walls>
+PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
+                         const Gas& gas, const Drag& drag, const Integrator& /*integrator*/, const Walls& walls,
+                         const PushParams<Real>& prm) {
+  static_assert(Kokkos::SpaceAccessibility<Exec, Mem>::accessible, "particles must live where they are pushed");
+  using Segment = typename Integrator::template segment<Real>;
+  const auto x = p.x, y = p.y, z = p.z, vx = p.vx, vy = p.vy, vz = p.vz, dia = p.d;
+  const auto status = p.status, impacts = p.impacts, last_wall = p.last_wall;
+  const PushParams<Real> P = prm;
+  const Real mu18 = Real(18) * prm.fluid.viscosity;   // 1/tau_p = 18 mu / (rho_p d^2)
+
+  PushTally result;
+  auto kernel = KOKKOS_LAMBDA(const std::size_t i, PushTally& t) {
+    if (status(i) != status_active) return;
+    const Real d = dia(i), r = Real(0.5) * d;
+    Vec3<Real> xs{x(i), y(i), z(i)};
+    Vec3<Real> v{vx(i), vy(i), vz(i)};
+    const Vec3<Real> u = gas.velocity(xs);
+    const Real inv_tau_p = mu18 / (P.particle_density * d * d);
+    const Real lambda = drag.rate(norm(u - v), d, inv_tau_p, P.fluid);
+
+    Segment seg(xs, v, u, P.accel, lambda);
+    Real remaining = P.dt;   // length of the current segment
+    Real ts = 0;             // time reached on it
+    Real g = bed.phi(xs) - r;
+    if (!(g >= Real(0))) {   // never expected (injection and every step keep phi >= r): refuse, don't guess
+      status(i) = status_error;
+      t.v[tally::errors] += 1;
+      return;
+    }
+    const Real tol = P.contact_tol * r;
+    const Real min_adv = P.min_advance * r;
+    if (g <= tol) {
+      // Already in contact (left there by the previous step): a particle resting or sliding on
+      // the wall continues on it without re-detecting the contact by bisection.
+      const SdfHit<Real> hit = bed.query(xs);
+      const Real vn = dot(v, hit.n), fn = seg.normal_forcing(hit.n);
+      if (fn < Real(0) && vn <= Real(0) && vn * vn <= Real(-2) * fn * tol) {
+        seg.constrain(hit.n);
+        t.v[tally::resting] += 1;
+      }
+    }
+    Real vmax = seg.max_speed(remaining);
+    int n_impacts = 0, n_trace = 0;
+    bool truncated = false;
+    while (ts < remaining) {
+      if (++n_trace > P.max_trace) { truncated = true; break; }
+      const Real adv = vmax > Real(0) ? kmath::max(g, min_adv) / vmax : remaining;
+      const Real t1 = kmath::min(ts + adv, remaining);
+      const Vec3<Real> x1 = seg.position(t1);
+      const Real g1 = bed.phi(x1) - r;
+      if (g1 >= Real(0)) { ts = t1; xs = x1; g = g1; continue; }
+      // Contact inside (ts, t1): bisect, keeping the side with clearance.
+      Real ta = ts, tb = t1;
+      for (int k = 0; k < 64 && (tb - ta) * vmax > tol; ++k) {
+        const Real tm = Real(0.5) * (ta + tb);
+        const Vec3<Real> xm = seg.position(tm);
+        const Real gm = bed.phi(xm) - r;
+        if (gm >= Real(0)) { ta = tm; xs = xm; g = gm; } else { tb = tm; }
+      }
+      // The wall being entered is the one nearest the point just past the contact: at a corner
+      // the nearest wall at the safe point may be the other one (the one the particle rests on).
+      const SdfHit<Real> hit = bed.query(seg.position(tb));
+      const Vec3<Real> va = seg.velocity(ta);
+      const Real vn = dot(va, hit.n);
+      remaining -= ta;
+      ts = Real(0);
+      // A contact whose normal speed could not lift the particle above the contact tolerance
+      // against the normal forcing is resting or sliding, not an impact (no Zeno bouncing).
+      const Real fn = dot(lambda * (u - va) + P.accel, hit.n);   // normal forcing, same ODE for every integrator
+      const bool resting_in = vn >= Real(0) || (fn < Real(0) && vn * vn <= Real(-2) * fn * tol);
+      Vec3<Real> vnew = va;
+      if (!resting_in) {
+        vnew = walls.rebound(va, hit.n, hit.face);
+        t.v[tally::impacts + hit.face] += 1;
+        t.v[tally::speed_sum + hit.face] += to_fixed(-vn, tally::speed_unit);
+        impacts(i) += 1;
+        last_wall(i) = std::uint8_t(hit.face);
+      }
+      seg = Segment(xs, vnew, u, P.accel, lambda);
+      const Real vn_out = dot(vnew, hit.n);
+      const Real fn_out = seg.normal_forcing(hit.n);
+      if (resting_in || (fn_out < Real(0) && vn_out * vn_out <= Real(-2) * fn_out * tol)) {
+        seg.constrain(hit.n);
+        t.v[tally::resting] += 1;
+      }
+      vmax = seg.max_speed(remaining);
+      if (++n_impacts > P.max_impacts) { truncated = true; break; }
+    }
+    const Vec3<Real> vend = seg.velocity(truncated ? ts : remaining);
+    if (truncated) t.v[tally::truncated] += 1;
+    // The watchdog (RELIABILITY 4): a non-finite or unphysically fast particle (an unstable
+    // explicit update) is frozen at its last finite state and counted; it never feeds NaN to stats.
+    if (!(dot(vend, vend) <= P.max_speed * P.max_speed) ||
+        !(kmath::isfinite(xs.x) && kmath::isfinite(xs.y) && kmath::isfinite(xs.z))) {
+      status(i) = status_error;
+      t.v[tally::errors] += 1;
+      return;
+    }
+    x(i) = xs.x; y(i) = xs.y; z(i) = xs.z;
+    vx(i) = vend.x; vy(i) = vend.y; vz(i) = vend.z;
+  };
+  Kokkos::parallel_reduce("spoutflow::push", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel,
+                          IntArraySum<tally::size, Kokkos::HostSpace>(result));
+  return result;
+}
+
+}  // namespace spoutflow

@@ -1,0 +1,33 @@
+// particle_store.hpp: the particles as a Structure of Arrays in Kokkos Views, in the memory of
+// the execution space that pushes them, with the per-particle counters statistics need.
+#pragma once
+#include <cstdint>
+#include <string>
+#include "kokkos_compat.hpp"
+
+namespace spoutflow {
+
+// Fate of a particle (RELIABILITY 7): every particle has one, and the summary counts them.
+enum ParticleStatus : std::uint8_t { status_active = 0, status_escaped = 1, status_error = 2 };
+
+template <class Real, class MemSpace = Kokkos::DefaultExecutionSpace::memory_space>
+struct ParticleStore {
+  using real_view = Kokkos::View<Real*, MemSpace>;
+  real_view x, y, z, vx, vy, vz, d;
+  Kokkos::View<std::uint32_t*, MemSpace> id;        // persistent id, kept through any reordering
+  Kokkos::View<std::uint32_t*, MemSpace> impacts;   // wall impacts so far
+  Kokkos::View<std::uint8_t*, MemSpace> status;     // ParticleStatus
+  Kokkos::View<std::uint8_t*, MemSpace> last_wall;  // WallId of the last impact, 255 if none
+
+  ParticleStore() = default;
+  explicit ParticleStore(std::size_t n)
+      : x("x", n), y("y", n), z("z", n), vx("vx", n), vy("vy", n), vz("vz", n), d("d", n),
+        id("id", n), impacts("impacts", n), status("status", n), last_wall("last_wall", n) {}
+
+  std::size_t size() const { return x.extent(0); }
+  static constexpr std::size_t bytes_per_particle() {
+    return 7 * sizeof(Real) + 2 * sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t);
+  }
+};
+
+}  // namespace spoutflow

@@ -1,0 +1,67 @@
+// bench_push.cpp: particle-steps per second of the complete push of the flagship scene
+// (gas sampling, drag, gravity, integration, wall impacts, statistics sampling) for 1e5..1e7
+// particles in float and double, through the same run_scene() users call. Prints a table.
+//   spoutflow_bench_push [SCENE] [--max-n N] [--reps R]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "kokkos_session.hpp"
+#include "scene.hpp"
+#include "simulation.hpp"
+
+int main(int argc, char** argv) {
+  std::string scene_path = "scenes/wurster.toml";
+  long long max_n = 10000000;
+  int reps = 3;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--max-n") && i + 1 < argc) max_n = std::atoll(argv[++i]);
+    else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
+    else if (argv[i][0] != '-') scene_path = argv[i];
+    else if (std::strncmp(argv[i], "--kokkos", 8) != 0) {
+      std::fprintf(stderr, "usage: spoutflow_bench_push [SCENE] [--max-n N] [--reps R] [--kokkos-...]\n");
+      return 2;
+    }
+  }
+  std::vector<std::string> kokkos_args;
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], "--kokkos", 8) == 0) kokkos_args.push_back(argv[i]);
+  {
+    spoutflow::KokkosSession kokkos(0, kokkos_args);
+    spoutflow::Scene base = spoutflow::load_scene(scene_path);
+    std::printf("# spoutflow push benchmark: %s, backend %s x %d, dt = %g s, median of %d\n", scene_path.c_str(),
+                Kokkos::DefaultExecutionSpace::name(), spoutflow::compat::concurrency(), base.dt, reps);
+    std::printf("# particles start at rest in the annulus bed (the scene's injection); warm-up of 10 steps not timed\n");
+    std::printf("| %10s | %9s | %6s | %16s | %12s | %12s | %10s |\n", "particles", "precision", "steps", "particle-steps/s",
+                "ns/p-step", "B/particle", "MiB");
+    std::printf("|-----------:|----------:|-------:|-----------------:|-------------:|-------------:|-----------:|\n");
+    for (long long n = 100000; n <= max_n; n *= 10) {
+      for (const auto prec : {spoutflow::Precision::float32, spoutflow::Precision::float64}) {
+        spoutflow::Scene s = base;
+        s.count = n;
+        s.precision = prec;
+        // about 2e7 particle-steps per measurement
+        s.steps = std::max<long long>(5, 20000000LL / n);
+        s.warmup = 0.0;
+        spoutflow::RunOptions o;
+        o.quiet = true;
+        std::vector<double> rates;
+        std::uint64_t bpp = 0;
+        for (int r = 0; r < reps; ++r) {
+          const auto res = spoutflow::run_scene(s, o);
+          rates.push_back(res.particle_steps_per_second);
+          bpp = res.bytes_per_particle;
+        }
+        std::sort(rates.begin(), rates.end());
+        const double med = rates[rates.size() / 2];
+        std::printf("| %10lld | %9s | %6lld | %16.4g | %12.2f | %12llu | %10.1f |\n", n, spoutflow::to_string(prec),
+                    (long long)s.steps, med, 1e9 / med, (unsigned long long)bpp, double(bpp) * double(n) / 1048576.0);
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}

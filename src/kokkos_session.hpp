@@ -1,0 +1,34 @@
+// kokkos_session.hpp: the one Kokkos lifetime of a spoutflow process (STYLE: initialise once),
+// with the thread count and the user's --kokkos-* flags passed through to Kokkos untouched.
+#pragma once
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "kokkos_compat.hpp"
+
+namespace spoutflow {
+
+class KokkosSession {
+ public:
+  KokkosSession(int threads, const std::vector<std::string>& passthrough) {
+    // Unpinned threads unless the user says otherwise: on shared 2-vCPU machines pinning buys
+    // nothing, and Kokkos warns when the variable is unset.
+    setenv("OMP_PROC_BIND", "false", /*overwrite=*/0);
+    args_.push_back("spoutflow");
+    for (const auto& a : passthrough) args_.push_back(a);
+    if (threads > 0) args_.push_back(compat::num_threads_flag(threads));
+    for (auto& a : args_) argv_.push_back(a.data());
+    int argc = int(argv_.size());
+    Kokkos::initialize(argc, argv_.data());
+  }
+  ~KokkosSession() { Kokkos::finalize(); }
+  KokkosSession(const KokkosSession&) = delete;
+  KokkosSession& operator=(const KokkosSession&) = delete;
+
+ private:
+  std::vector<std::string> args_;
+  std::vector<char*> argv_;
+};
+
+}  // namespace spoutflow

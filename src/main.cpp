@@ -1,0 +1,141 @@
+// main.cpp: the `spoutflow` command line: run a scene, validate one, print the version.
+// Exit codes: 0 success, 2 bad input (scene or command line), 3 numerical failure (particles
+// became non-finite or ended inside a wall), 4 I/O failure, 5 not enough memory.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kokkos_session.hpp"
+#include "scene.hpp"
+#include "scene_setup.hpp"
+#include "simulation.hpp"
+#include "summary.hpp"
+
+#ifndef SPOUTFLOW_VERSION
+#define SPOUTFLOW_VERSION "unknown"
+#endif
+
+namespace {
+
+enum Exit { exit_ok = 0, exit_input = 2, exit_numerics = 3, exit_io = 4, exit_memory = 5 };
+
+struct RunArgs {
+  std::string scene;
+  std::optional<std::int64_t> particles, steps;
+  std::optional<double> time, warmup;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::string> out, precision;
+  int threads = 0;
+  bool quiet = false;
+};
+
+void apply_overrides(spoutflow::Scene& s, const RunArgs& a) {
+  if (a.particles) s.count = *a.particles;
+  if (a.steps) { s.steps = *a.steps; }
+  if (a.time) { s.duration = *a.time; s.steps = 0; }
+  if (a.warmup) s.warmup = *a.warmup;
+  if (a.seed) s.seed = *a.seed;
+  if (a.out) s.output_dir = *a.out;
+  if (a.precision) s.precision = *a.precision == "float" ? spoutflow::Precision::float32 : spoutflow::Precision::float64;
+  spoutflow::validate_scene(s);
+}
+
+int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
+  spoutflow::Scene s = spoutflow::load_scene(a.scene);
+  apply_overrides(s, a);
+  spoutflow::prepare_output_dir(s.output_dir);
+  spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
+  spoutflow::RunOptions opts;
+  opts.quiet = a.quiet;
+  const spoutflow::RunResult r = spoutflow::run_scene(s, opts);
+  const std::string path = s.output_dir + "/summary.json";
+  spoutflow::write_file_atomic(path, spoutflow::summary_json(r));
+  if (!a.quiet) std::cerr << "\n";
+  spoutflow::print_summary(r, std::cout);
+  std::cout << "summary written to " << path << "\n";
+  if (r.errors > 0 || r.wall_violations > 0) {
+    std::cerr << "spoutflow: numerical failure: " << r.errors << " particles became non-finite, " << r.wall_violations
+              << " ended inside a wall\n";
+    return exit_numerics;
+  }
+  return exit_ok;
+}
+
+int do_validate(const std::string& path) {
+  const spoutflow::Scene s = spoutflow::load_scene(path);
+  const double room = spoutflow::check_injection_region(s);
+  const double gib = double(spoutflow::particle_bytes(s)) / (1024.0 * 1024.0 * 1024.0);
+  std::printf("%s: valid. %lld particles (%s, %.3f GiB), %lld steps of %.3g s, %.1f %% of the injection region is free\n",
+              path.c_str(), (long long)s.count, spoutflow::to_string(s.precision), gib, (long long)s.total_steps(), s.dt,
+              100.0 * room);
+  spoutflow::check_memory(s);
+  return exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"spoutflow " SPOUTFLOW_VERSION
+               ": Euler-Lagrange particles in a spout-fluid bed with a draft tube (Kokkos).\n"
+               "Kokkos options (--kokkos-...) and KOKKOS_* / OMP_* variables pass through to Kokkos."};
+  app.set_version_flag("--version", std::string("spoutflow ") + SPOUTFLOW_VERSION + " (Kokkos " +
+                                        std::to_string(KOKKOS_VERSION) + ")");
+  app.require_subcommand(1);
+  app.allow_extras();
+
+  RunArgs ra;
+  CLI::App* run = app.add_subcommand("run", "run a scene and write <out>/summary.json");
+  run->allow_extras();
+  run->add_option("scene", ra.scene, "scene file (TOML), e.g. scenes/wurster.toml")->required();
+  run->add_option("--particles,-n", ra.particles, "number of particles (overrides particles.count)")->check(CLI::Range(1ll, 4294967295ll));
+  auto* steps = run->add_option("--steps", ra.steps, "number of time steps (overrides run.steps/duration)")->check(CLI::Range(1ll, (long long)1e12));
+  run->add_option("--time,-t", ra.time, "simulated time in s (overrides run.duration)")->check(CLI::PositiveNumber)->excludes(steps);
+  run->add_option("--warmup", ra.warmup, "simulated seconds before statistics are sampled (overrides run.warmup)")->check(CLI::NonNegativeNumber);
+  run->add_option("--threads", ra.threads, "host threads (OpenMP); default: OMP_NUM_THREADS or all cores")->check(CLI::Range(1, 4096));
+  run->add_option("--seed", ra.seed, "random seed (overrides run.seed)");
+  run->add_option("--out,-o", ra.out, "output folder (overrides output.dir)");
+  run->add_option("--precision", ra.precision, "float or double (overrides run.precision)")->check(CLI::IsMember({"float", "double"}));
+  run->add_flag("--quiet,-q", ra.quiet, "no progress line");
+
+  std::string vpath;
+  CLI::App* val = app.add_subcommand("validate", "check a scene without running it (reports the memory estimate)");
+  val->add_option("scene", vpath, "scene file (TOML)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? exit_ok : exit_input;
+  }
+  std::vector<std::string> kokkos_args;
+  for (const auto* sub : {&app, static_cast<CLI::App*>(run)}) {
+    for (const auto& extra : sub->remaining()) {
+      if (extra.rfind("--kokkos", 0) != 0) {
+        std::cerr << "spoutflow: unknown argument '" << extra << "' (see spoutflow --help)\n";
+        return exit_input;
+      }
+      kokkos_args.push_back(extra);
+    }
+  }
+
+  try {
+    if (run->parsed()) return do_run(ra, kokkos_args);
+    return do_validate(vpath);
+  } catch (const spoutflow::ResourceError& e) {
+    std::cerr << "spoutflow: " << e.what() << "\n";
+    return exit_memory;
+  } catch (const spoutflow::SceneError& e) {
+    std::cerr << "spoutflow: " << e.what() << "\n";
+    return exit_input;
+  } catch (const spoutflow::IoError& e) {
+    std::cerr << "spoutflow: " << e.what() << "\n";
+    return exit_io;
+  } catch (const std::exception& e) {
+    std::cerr << "spoutflow: " << e.what() << "\n";
+    return exit_io;
+  }
+}

@@ -1,0 +1,43 @@
+// progress.hpp: the progress line of long runs: simulated time, percent, throughput and ETA,
+// redrawn in place on a terminal, as plain periodic lines otherwise (logs, CI).
+#pragma once
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <unistd.h>
+
+namespace spoutflow {
+
+class Progress {
+ public:
+  Progress(bool quiet, double every_s, double t_end, std::int64_t particles)
+      : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0), every_(tty_ ? 0.25 : every_s), t_end_(t_end),
+        particles_(particles) {}
+
+  // elapsed: wall-clock seconds; t: simulated seconds; steps: steps done
+  void update(double elapsed, double t, std::int64_t steps, bool last = false) {
+    if (quiet_ || (!last && elapsed - last_ < every_)) return;
+    last_ = elapsed;
+    const double frac = t_end_ > 0 ? t / t_end_ : 1.0;
+    const double rate = elapsed > 0 ? double(steps) * double(particles_) / elapsed : 0.0;
+    const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
+    std::fprintf(stderr, "%s[spoutflow] t = %.4f / %.4f s  %5.1f %%  %.3g particle-steps/s  ETA %s%s",
+                 tty_ ? "\r" : "", t, t_end_, 100.0 * frac, rate, clock(eta).c_str(), tty_ && !last ? "   " : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  static std::string clock(double s) {
+    char buf[32];
+    const long v = long(s + 0.5);
+    if (v >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", v / 3600, (v / 60) % 60);
+    else std::snprintf(buf, sizeof buf, "%ldm%02lds", v / 60, v % 60);
+    return buf;
+  }
+  bool quiet_, tty_;
+  double every_, t_end_;
+  std::int64_t particles_;
+  double last_ = -1e30;
+};
+
+}  // namespace spoutflow

@@ -1,0 +1,114 @@
+// scene_setup.cpp: Scene -> kernel parameter structs, and the checks that need the geometry.
+#include "scene_setup.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace spoutflow {
+
+namespace {
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+std::string gib(double bytes) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+  return buf;
+}
+}  // namespace
+
+SpoutGasParams gas_params(const Scene& s) {
+  const auto& g = s.geometry;
+  SpoutGasParams p{};
+  p.r_tube_in = 0.5 * g.tube_inner_diameter;
+  p.r_tube_out = p.r_tube_in + g.tube_wall_thickness;
+  p.r_vessel = 0.5 * g.vessel_diameter;
+  p.r_nozzle = 0.5 * g.nozzle_diameter;
+  p.z_gap = g.tube_gap;
+  p.z_top = g.tube_gap + g.tube_length;
+  const bool moving = s.gas == GasKind::analytic;
+  p.u_spout = moving ? s.spout_velocity : 0.0;
+  p.u_annulus = moving ? s.annulus_velocity : 0.0;
+  p.u_nozzle = moving ? s.nozzle_velocity : 0.0;
+  p.gap_inflow = moving ? s.gap_inflow : 0.0;
+  p.fountain_decay = s.fountain_decay;
+  return p;
+}
+
+InjectionRegion injection_region(const Scene& s) {
+  const auto& g = s.geometry;
+  const double rp = 0.5 * s.diameter;
+  const double ri = 0.5 * g.tube_inner_diameter, ro = ri + g.tube_wall_thickness, rv = 0.5 * g.vessel_diameter;
+  InjectionRegion R{};
+  const bool default_z = s.region_z_min == 0.0 && s.region_z_max == 0.0;
+  // default band: the lower half of the tube length, measured from its bottom rim
+  R.z_min = default_z ? g.tube_gap : s.region_z_min;
+  R.z_max = default_z ? g.tube_gap + 0.5 * g.tube_length : s.region_z_max;
+  switch (s.region) {
+    case RegionKind::annulus: R.r_min = ro + rp; R.r_max = rv - rp; break;
+    case RegionKind::tube: R.r_min = 0.0; R.r_max = ri - rp; break;
+    case RegionKind::cylinder: R.r_min = s.region_r_min; R.r_max = s.region_r_max; break;
+  }
+  R.diameter = s.diameter;
+  for (int k = 0; k < 3; ++k) R.velocity[k] = s.initial_velocity[k];
+  return R;
+}
+
+double check_injection_region(const Scene& s) {
+  const SpoutBed<double> bed(s.geometry);
+  const InjectionRegion R = injection_region(s);
+  const double need = 0.5 * R.diameter * (1.0 + R.clearance);
+  constexpr int pilot = 4096;
+  int ok = 0;
+  for (int i = 0; i < pilot; ++i) {
+    const CounterRng rng(s.seed, std::uint64_t(i), 0, /*stream: pilot*/ 7);
+    const double r = std::sqrt(R.r_min * R.r_min + rng.uniform(0) * (R.r_max * R.r_max - R.r_min * R.r_min));
+    const double th = 6.283185307179586 * rng.uniform(1);
+    const double z = R.z_min + rng.uniform(2) * (R.z_max - R.z_min);
+    if (bed.phi(Vec3<double>{r * std::cos(th), r * std::sin(th), z}) >= need) ++ok;
+  }
+  if (ok == 0) {
+    throw SceneError(s.source + ": injection.region = \"" + to_string(s.region) + "\" (r " + fmt(R.r_min) + ".." +
+                     fmt(R.r_max) + " m, z " + fmt(R.z_min) + ".." + fmt(R.z_max) +
+                     " m) lies inside walls: no point in it has room for a particle of diameter " + fmt(s.diameter) +
+                     " m; move it into the gas (annulus: r between the tube's outer and the vessel radius)");
+  }
+  return double(ok) / pilot;
+}
+
+std::uint64_t particle_bytes(const Scene& s) {
+  const std::uint64_t per = s.precision == Precision::float32 ? ParticleStore<float>::bytes_per_particle()
+                                                              : ParticleStore<double>::bytes_per_particle();
+  return per * std::uint64_t(s.count);
+}
+
+std::uint64_t available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  std::uint64_t kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit) {
+    if (key == "MemAvailable:") return kb * 1024ull;
+  }
+  return 0;   // unknown: no refusal
+}
+
+void check_memory(const Scene& s) {
+  const std::uint64_t need = particle_bytes(s);
+  const std::uint64_t avail = available_memory_bytes();
+  // keep a fifth back for the OS, Kokkos and the output buffers
+  if (avail > 0 && double(need) > 0.8 * double(avail)) {
+    throw ResourceError(s.source + ": particles.count = " + std::to_string(s.count) + " needs " + gib(double(need)) + " (" +
+                     std::to_string(need / std::uint64_t(s.count)) + " B/particle, " + to_string(s.precision) +
+                     ") but only " + gib(double(avail)) + " are available (limit 80 %: at most " +
+                     std::to_string(std::uint64_t(0.8 * double(avail)) / (need / std::uint64_t(s.count))) +
+                     " particles); lower particles.count or use run.precision = \"float\"");
+  }
+}
+
+}  // namespace spoutflow

@@ -1,0 +1,57 @@
+// scene_setup.hpp: turns a validated Scene (SI, host) into the small trivially copyable
+// parameter structs the kernels take, and checks what only the geometry can tell
+// (an injection region that lies in a wall, a particle count beyond memory).
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "gas_analytic.hpp"
+#include "injection.hpp"
+#include "particle_push.hpp"
+#include "scene.hpp"
+#include "wall_impact.hpp"
+
+namespace spoutflow {
+
+// A scene that is valid but does not fit this machine (exit code 5 in the CLI).
+class ResourceError : public SceneError {
+ public:
+  using SceneError::SceneError;
+};
+
+SpoutGasParams gas_params(const Scene& s);
+InjectionRegion injection_region(const Scene& s);
+
+template <class Real>
+FixedRestitution<Real> fixed_walls(const Scene& s) {
+  FixedRestitution<Real> w{};
+  for (int k = 0; k < num_walls; ++k) {
+    w.e_n[k] = Real(s.walls[k].e_n);
+    w.e_t[k] = Real(s.walls[k].e_t);
+  }
+  return w;
+}
+
+template <class Real>
+PushParams<Real> push_params(const Scene& s) {
+  PushParams<Real> p{};
+  p.dt = Real(s.dt);
+  const double buoyancy = 1.0 - s.gas_density / s.density;   // g (1 - rho_g / rho_p), DESIGN 5.1
+  p.accel = {Real(0), Real(0), Real(-s.gravity * buoyancy)};
+  p.particle_density = Real(s.density);
+  p.fluid = {Real(s.gas_density), Real(s.gas_viscosity)};
+  p.contact_tol = default_contact_tol<Real>();
+  return p;
+}
+
+// Fraction of a pilot sample of the injection region with room for a particle (host-side,
+// same geometry and RNG as the kernel). Throws SceneError when it is zero.
+double check_injection_region(const Scene& s);
+
+// Bytes the particle arrays of a scene need, and a ResourceError refusal when they exceed
+// the memory this machine has available (RELIABILITY 10).
+std::uint64_t particle_bytes(const Scene& s);
+std::uint64_t available_memory_bytes();
+void check_memory(const Scene& s);
+
+}  // namespace spoutflow

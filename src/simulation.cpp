@@ -1,0 +1,139 @@
+// simulation.cpp: the time loop of a run, instantiated once per physics combination the scene
+// can pick (precision x drag law x integrator); the choice is made here and nowhere in a kernel.
+#include "simulation.hpp"
+
+#include <cmath>
+
+#include "progress.hpp"
+#include "scene_setup.hpp"
+#include "wall_clearance.hpp"
+#include "zone_statistics.hpp"
+
+#ifndef SPOUTFLOW_VERSION
+#define SPOUTFLOW_VERSION "unknown"
+#endif
+
+namespace spoutflow {
+
+namespace {
+
+using Exec = Kokkos::DefaultExecutionSpace;
+
+template <class Real, class Drag, class Integrator>
+RunResult run_with(const Scene& s, const RunOptions& opts) {
+  compat::ScopedRegion region("spoutflow::run");
+  const Exec exec;
+  const SpoutBed<Real> bed(s.geometry);
+  const SpoutGas<Real> gas(gas_params(s));
+  const auto walls = fixed_walls<Real>(s);
+  const PushParams<Real> prm = push_params<Real>(s);
+
+  ParticleStore<Real> p(std::size_t(s.count));
+  const std::int64_t unplaced = inject_particles(exec, p, bed, injection_region(s), s.seed);
+  if (unplaced > 0) {
+    throw SceneError(s.source + ": injection.region = \"" + to_string(s.region) + "\": " + std::to_string(unplaced) +
+                     " of " + std::to_string(s.count) + " particles found no free spot in " +
+                     std::to_string(injection_attempts) + " tries; the region is almost all wall: enlarge it");
+  }
+
+  const std::int64_t nsteps = s.total_steps();
+  const std::int64_t warm_steps = std::int64_t(std::ceil(s.warmup / s.dt - 1e-9));
+  const std::int64_t every = std::max<std::int64_t>(1, std::llround(s.sample_interval / s.dt));
+
+  RunResult res;
+  __int128 zcount[num_zones] = {}, zsum[num_zones] = {}, zsum2[num_zones] = {};
+  std::int64_t total_active_samples = 0;
+  PushTally tot{};
+  Progress progress(opts.quiet, opts.progress_every, double(nsteps) * s.dt, s.count);
+  Kokkos::fence();
+  Kokkos::Timer timer;
+  for (std::int64_t step = 1; step <= nsteps; ++step) {
+    const PushTally t = push_particles(exec, p, bed, gas, Drag{}, Integrator{}, walls, prm);
+    for (int k = 0; k < tally::size; ++k) tot.v[k] += t.v[k];
+    if (step > warm_steps && (step - warm_steps) % every == 0) {
+      const ZoneSample z = sample_zones(exec, p, bed);
+      for (int k = 0; k < num_zones; ++k) {
+        zcount[k] += z.v[zstat::count + k];
+        zsum[k] += z.v[zstat::vz_sum + k];
+        zsum2[k] += z.v[zstat::vz2_sum + k];
+        total_active_samples += z.v[zstat::count + k];
+      }
+      res.samples += 1;
+    }
+    progress.update(timer.seconds(), double(step) * s.dt, step, step == nsteps);
+  }
+  Kokkos::fence();
+  res.wall_seconds = timer.seconds();
+
+  res.scene = s.source;
+  res.version = SPOUTFLOW_VERSION;
+  res.backend = Exec::name();
+  res.threads = compat::concurrency();
+  res.seed = s.seed;
+  res.precision = to_string(s.precision);
+  res.integrator = Integrator::name;
+  res.drag = Drag::name;
+  res.gas = to_string(s.gas);
+  res.particles = s.count;
+  res.steps = nsteps;
+  res.dt = s.dt;
+  res.simulated_time = double(nsteps) * s.dt;
+  res.particle_steps_per_second = res.wall_seconds > 0 ? double(nsteps) * double(s.count) / res.wall_seconds : 0.0;
+  res.bytes_per_particle = ParticleStore<Real>::bytes_per_particle();
+  res.warmup = double(warm_steps) * s.dt;
+  for (int k = 0; k < num_zones; ++k) {
+    ZoneResult& z = res.zones[k];
+    z.samples = std::int64_t(zcount[k]);
+    if (z.samples > 0) {
+      const double n = double(zcount[k]);
+      z.mean_vz = double(zsum[k]) * zstat::vz_unit / n;
+      const double m2 = double(zsum2[k]) * zstat::vz2_unit / n;
+      z.std_vz = std::sqrt(std::max(0.0, m2 - z.mean_vz * z.mean_vz));
+    }
+    z.fraction = total_active_samples > 0 ? double(zcount[k]) / double(total_active_samples) : 0.0;
+  }
+  for (int w = 0; w < num_walls; ++w) {
+    WallResult& wr = res.walls[w];
+    wr.impacts = tot.v[tally::impacts + w];
+    wr.mean_impact_speed = wr.impacts > 0 ? double(tot.v[tally::speed_sum + w]) * tally::speed_unit / double(wr.impacts) : 0.0;
+    wr.impact_rate = double(wr.impacts) / (double(s.count) * res.simulated_time);
+    wr.e_n = s.walls[w].e_n;
+    wr.e_t = s.walls[w].e_t;
+  }
+  res.errors = tot.v[tally::errors];
+  res.truncated_steps = tot.v[tally::truncated];
+  res.resting_contacts = tot.v[tally::resting];
+  res.active = s.count - res.errors;
+  res.wall_violations = count_wall_violations(exec, p, bed);
+  return res;
+}
+
+template <class Real, class Drag>
+RunResult pick_integrator(const Scene& s, const RunOptions& o) {
+  switch (s.integrator) {
+    case IntegratorKind::euler: return run_with<Real, Drag, IntegratorEuler>(s, o);
+    case IntegratorKind::exponential: break;
+  }
+  return run_with<Real, Drag, IntegratorExponential>(s, o);
+}
+
+template <class Real>
+RunResult pick_drag(const Scene& s, const RunOptions& o) {
+  switch (s.drag) {
+    case DragKind::stokes: return pick_integrator<Real, DragStokes>(s, o);
+    case DragKind::none: return pick_integrator<Real, DragNone>(s, o);
+    case DragKind::schiller_naumann: break;
+  }
+  return pick_integrator<Real, DragSchillerNaumann>(s, o);
+}
+
+}  // namespace
+
+RunResult run_scene(const Scene& s, const RunOptions& opts) {
+  validate_scene(s);
+  check_injection_region(s);
+  check_memory(s);
+  return s.precision == Precision::float32 ? pick_drag<float>(s, opts) : pick_drag<double>(s, opts);
+}
+
+}  // namespace spoutflow

@@ -1,0 +1,51 @@
+// simulation.hpp: runs a scene (injection, time loop, statistics sampling, progress) and
+// returns its results in SI units; the physics combination is chosen once, here, from the scene.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "scene.hpp"
+
+namespace spoutflow {
+
+struct ZoneResult {
+  std::int64_t samples = 0;     // particle-samples taken in the zone
+  double fraction = 0.0;        // mean fraction of the particles in the zone
+  double mean_vz = 0.0;         // m/s
+  double std_vz = 0.0;          // m/s
+};
+
+struct WallResult {
+  std::int64_t impacts = 0;
+  double mean_impact_speed = 0.0;   // mean |v_n| before impact, m/s
+  double impact_rate = 0.0;         // impacts per particle per second
+  double e_n = 0.0, e_t = 0.0;      // coefficients applied
+};
+
+struct RunResult {
+  std::string scene, version, backend;
+  int threads = 1;
+  std::uint64_t seed = 0;
+  std::string precision, integrator, drag, gas;
+  std::int64_t particles = 0, steps = 0;
+  double dt = 0.0, simulated_time = 0.0, wall_seconds = 0.0, particle_steps_per_second = 0.0;
+  std::uint64_t bytes_per_particle = 0;
+  std::int64_t samples = 0;             // statistics samples taken (after warm-up)
+  double warmup = 0.0;
+  std::array<ZoneResult, 4> zones{};    // indexed by Zone
+  std::array<WallResult, 6> walls{};    // indexed by WallId
+  std::int64_t active = 0, errors = 0, truncated_steps = 0, resting_contacts = 0;
+  std::int64_t wall_violations = 0;     // particles with phi < r at the end (must be 0)
+};
+
+struct RunOptions {
+  bool quiet = false;
+  double progress_every = 2.0;   // s of wall-clock time between progress reports
+};
+
+// Throws SceneError for a scene that cannot run (memory, injection region).
+RunResult run_scene(const Scene& scene, const RunOptions& opts);
+
+}  // namespace spoutflow
