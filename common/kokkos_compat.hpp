@@ -2,6 +2,7 @@
 // in one place (math namespace, initialization settings, thread-count flag, profiling regions).
 #pragma once
 #include <Kokkos_Core.hpp>
+#include <Kokkos_ScatterView.hpp>
 #include <string>
 
 #ifndef KOKKOS_VERSION
@@ -28,6 +29,11 @@ template <class T> KOKKOS_INLINE_FUNCTION constexpr T clamp(T a, T lo, T hi) { r
 }  // namespace spoutflow::kmath
 
 namespace spoutflow::compat {
+
+// ScatterView is still Kokkos::Experimental in 3.4 and 4.x; one alias keeps the move in one place.
+template <class... Args>
+using ScatterView = Kokkos::Experimental::ScatterView<Args...>;
+using Kokkos::Experimental::contribute;
 
 // The command-line flag that sets the host thread count (3.4: --kokkos-threads).
 inline std::string num_threads_flag(int n) {

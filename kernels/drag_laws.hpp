@@ -15,6 +15,7 @@ struct Fluid {
 // No drag at all: ballistic particles (lambda = 0). For the analytic bounce and energy tests.
 struct DragNone {
   static constexpr const char* name = "none";
+  static constexpr bool has_fluid = false;   // no fluid torque on spin either
   template <class Real>
   KOKKOS_INLINE_FUNCTION Real rate(Real /*slip*/, Real /*d*/, Real /*inv_tau_p*/, const Fluid<Real>&) const {
     return Real(0);
@@ -24,6 +25,7 @@ struct DragNone {
 // Stokes drag, f = 1, valid for Re_p << 1.
 struct DragStokes {
   static constexpr const char* name = "stokes";
+  static constexpr bool has_fluid = true;
   template <class Real>
   KOKKOS_INLINE_FUNCTION Real rate(Real /*slip*/, Real /*d*/, Real inv_tau_p, const Fluid<Real>&) const {
     return inv_tau_p;
@@ -34,6 +36,7 @@ struct DragStokes {
 // The two branches meet within 2 % at Re = 1000 (f = 17.79 vs 18.33), as in the original fit.
 struct DragSchillerNaumann {
   static constexpr const char* name = "schiller-naumann";
+  static constexpr bool has_fluid = true;
   template <class Real>
   KOKKOS_INLINE_FUNCTION static Real f(Real re) {
     return re <= Real(1000) ? Real(1) + Real(0.15) * kmath::pow(re, Real(0.687)) : Real(0.44 / 24.0) * re;

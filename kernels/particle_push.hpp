@@ -12,7 +12,10 @@
 // stored satisfies phi(x) >= r, evaluated with the same Real the kernel uses.
 #pragma once
 #include <cstdint>
+#include "counter_rng.hpp"
 #include "drag_laws.hpp"
+#include "impact_models.hpp"
+#include "impact_statistics.hpp"
 #include "int_sum_reducer.hpp"
 #include "integrators.hpp"
 #include "particle_store.hpp"
@@ -26,6 +29,8 @@ struct PushParams {
   Vec3<Real> accel;        // body acceleration g (1 - rho_g/rho_p), m/s^2
   Real particle_density;   // kg/m^3
   Fluid<Real> fluid;
+  std::uint64_t seed = 0;  // with the particle id and step, keys the random numbers of rough walls
+  std::uint64_t step = 0;
   Real contact_tol = Real(1e-6);   // contact located to this fraction of the radius
   Real min_advance = Real(0.2);    // least trace advance, as a fraction of the radius
   int max_impacts = 32;            // impacts resolved per particle-step
@@ -35,26 +40,27 @@ struct PushParams {
 
 template <class Real> constexpr Real default_contact_tol() { return sizeof(Real) == 4 ? Real(2e-4) : Real(1e-6); }
 
-// Layout of the per-step tally (all exact integer sums).
+// Layout of the per-step tally (exact integer sums); impact statistics go to the recorder.
 namespace tally {
-constexpr int impacts = 0;                   // [num_walls] impacts per wall
-constexpr int speed_sum = num_walls;         // [num_walls] sum of |v_n| before impact, units of speed_unit
-constexpr int truncated = 2 * num_walls;     // particle-steps that ran out of impact/trace budget
-constexpr int errors = 2 * num_walls + 1;    // particles that became non-finite this step
-constexpr int resting = 2 * num_walls + 2;   // resting/sliding contacts (no rebound)
-constexpr int size = 2 * num_walls + 3;
-constexpr double speed_unit = 1e-6;          // m/s
+constexpr int impacts = 0;     // wall impacts resolved
+constexpr int truncated = 1;   // particle-steps that ran out of impact/trace budget
+constexpr int errors = 2;      // particles that became non-finite or unphysically fast this step
+constexpr int resting = 3;     // resting/sliding contacts (no rebound)
+constexpr int size = 4;
 }  // namespace tally
 using PushTally = IntArray<tally::size>;
 
-template <class Exec, class Real, class Mem, class Drag, class Integrator, class Gas, class Walls>
-PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
-                         const Gas& gas, const Drag& drag, const Integrator& /*integrator*/, const Walls& walls,
-                         const PushParams<Real>& prm) {
+namespace push_detail {
+
+template <bool Rotation, class Exec, class Real, class Mem, class Drag, class Integrator, class Gas, class Walls,
+          class Recorder>
+PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed, const Gas& gas,
+               const Drag& drag, const Walls& walls, const Recorder& rec, const PushParams<Real>& prm) {
   static_assert(Kokkos::SpaceAccessibility<Exec, Mem>::accessible, "particles must live where they are pushed");
   using Segment = typename Integrator::template segment<Real>;
   const auto x = p.x, y = p.y, z = p.z, vx = p.vx, vy = p.vy, vz = p.vz, dia = p.d;
-  const auto status = p.status, impacts = p.impacts, last_wall = p.last_wall;
+  const auto wx = p.wx, wy = p.wy, wz = p.wz;
+  const auto id = p.id, status = p.status, impacts = p.impacts, last_wall = p.last_wall;
   const PushParams<Real> P = prm;
   const Real mu18 = Real(18) * prm.fluid.viscosity;   // 1/tau_p = 18 mu / (rho_p d^2)
 
@@ -67,6 +73,14 @@ PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, co
     const Vec3<Real> u = gas.velocity(xs);
     const Real inv_tau_p = mu18 / (P.particle_density * d * d);
     const Real lambda = drag.rate(norm(u - v), d, inv_tau_p, P.fluid);
+    // Spin relaxes by the Stokes torque T = pi mu d^3 (Omega_f - omega) (PHYSICS 3, low Re_r),
+    // i.e. at the rate (10/3)/tau_p; the analytic fields carry no vorticity (Omega_f = 0).
+    Vec3<Real> w{Real(0), Real(0), Real(0)};
+    Real spin_rate = Real(0);
+    if (Rotation) {
+      w = {wx(i), wy(i), wz(i)};
+      spin_rate = Drag::has_fluid ? Real(10.0 / 3.0) * inv_tau_p : Real(0);
+    }
 
     Segment seg(xs, v, u, P.accel, lambda);
     Real remaining = P.dt;   // length of the current segment
@@ -112,6 +126,7 @@ PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, co
       const SdfHit<Real> hit = bed.query(seg.position(tb));
       const Vec3<Real> va = seg.velocity(ta);
       const Real vn = dot(va, hit.n);
+      if (Rotation) w = w * kmath::exp(-spin_rate * ta);
       remaining -= ta;
       ts = Real(0);
       // A contact whose normal speed could not lift the particle above the contact tolerance
@@ -120,9 +135,12 @@ PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, co
       const bool resting_in = vn >= Real(0) || (fn < Real(0) && vn * vn <= Real(-2) * fn * tol);
       Vec3<Real> vnew = va;
       if (!resting_in) {
-        vnew = walls.rebound(va, hit.n, hit.face);
-        t.v[tally::impacts + hit.face] += 1;
-        t.v[tally::speed_sum + hit.face] += to_fixed(-vn, tally::speed_unit);
+        const CounterRng rng(P.seed, id(i), P.step, /*stream: walls*/ 2);
+        const ImpactOutcome<Real> out = walls.impact(va, w, hit.n, hit.face, r, rng, std::uint64_t(64 * n_impacts));
+        vnew = out.v;
+        if (Rotation) w = out.omega;
+        rec.record(hit.face, bed.zone(xs), -vn, out.theta, out.e_n, out.e_t);
+        t.v[tally::impacts] += 1;
         impacts(i) += 1;
         last_wall(i) = std::uint8_t(hit.face);
       }
@@ -136,7 +154,8 @@ PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, co
       vmax = seg.max_speed(remaining);
       if (++n_impacts > P.max_impacts) { truncated = true; break; }
     }
-    const Vec3<Real> vend = seg.velocity(truncated ? ts : remaining);
+    const Real t_end = truncated ? ts : remaining;
+    const Vec3<Real> vend = seg.velocity(t_end);
     if (truncated) t.v[tally::truncated] += 1;
     // The watchdog (RELIABILITY 4): a non-finite or unphysically fast particle (an unstable
     // explicit update) is frozen at its last finite state and counted; it never feeds NaN to stats.
@@ -148,10 +167,31 @@ PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, co
     }
     x(i) = xs.x; y(i) = xs.y; z(i) = xs.z;
     vx(i) = vend.x; vy(i) = vend.y; vz(i) = vend.z;
+    if (Rotation) {
+      w = w * kmath::exp(-spin_rate * t_end);
+      wx(i) = w.x; wy(i) = w.y; wz(i) = w.z;
+    }
   };
   Kokkos::parallel_reduce("spoutflow::push", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel,
                           IntArraySum<tally::size, Kokkos::HostSpace>(result));
   return result;
+}
+
+}  // namespace push_detail
+
+// One time step for all particles. Spin is tracked only when the particles carry it (a wall
+// model with friction is in the scene) and the wall type can change it; otherwise the kernel
+// is instantiated without a single spin operation.
+template <class Exec, class Real, class Mem, class Drag, class Integrator, class Gas, class Walls,
+          class Recorder = NoImpactRecorder>
+PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
+                         const Gas& gas, const Drag& drag, const Integrator& /*integrator*/, const Walls& walls,
+                         const PushParams<Real>& prm, const Recorder& rec = Recorder()) {
+  if constexpr (Walls::can_spin) {
+    if (p.has_rotation())
+      return push_detail::push<true, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, prm);
+  }
+  return push_detail::push<false, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, prm);
 }
 
 }  // namespace spoutflow

@@ -14,19 +14,22 @@ template <class Real, class MemSpace = Kokkos::DefaultExecutionSpace::memory_spa
 struct ParticleStore {
   using real_view = Kokkos::View<Real*, MemSpace>;
   real_view x, y, z, vx, vy, vz, d;
+  real_view wx, wy, wz;                             // angular velocity, rad/s; empty unless a wall model spins particles
   Kokkos::View<std::uint32_t*, MemSpace> id;        // persistent id, kept through any reordering
   Kokkos::View<std::uint32_t*, MemSpace> impacts;   // wall impacts so far
   Kokkos::View<std::uint8_t*, MemSpace> status;     // ParticleStatus
   Kokkos::View<std::uint8_t*, MemSpace> last_wall;  // WallId of the last impact, 255 if none
 
   ParticleStore() = default;
-  explicit ParticleStore(std::size_t n)
+  explicit ParticleStore(std::size_t n, bool rotation = false)
       : x("x", n), y("y", n), z("z", n), vx("vx", n), vy("vy", n), vz("vz", n), d("d", n),
+        wx("wx", rotation ? n : 0), wy("wy", rotation ? n : 0), wz("wz", rotation ? n : 0),
         id("id", n), impacts("impacts", n), status("status", n), last_wall("last_wall", n) {}
 
   std::size_t size() const { return x.extent(0); }
-  static constexpr std::size_t bytes_per_particle() {
-    return 7 * sizeof(Real) + 2 * sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t);
+  bool has_rotation() const { return wx.extent(0) == x.extent(0) && x.extent(0) > 0; }
+  static constexpr std::size_t bytes_per_particle(bool rotation = false) {
+    return (rotation ? 10 : 7) * sizeof(Real) + 2 * sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t);
   }
 };
 

@@ -1,13 +1,16 @@
-// wall_impact.hpp: what a wall does to a particle that hits it. The fixed-coefficient model
-// (PHYSICS 2.1, the "reflect" condition):  v' = -e_n (v.n) n + e_t (v - (v.n) n), per wall id.
+// wall_impact.hpp: what the walls of a scene do to a particle that hits them, as the two wall
+// types a run picks between once: FixedRestitution (every wall the "reflect" condition
+// v' = -e_n (v.n) n + e_t (v - (v.n) n), PHYSICS 2.1: the cheap path) and WallModelSet (an
+// impact model per wall id, impact_models.hpp). Both answer impact() with the same outcome.
 #pragma once
+#include "impact_models.hpp"
 #include "spout_bed.hpp"
 
 namespace spoutflow {
 
 template <class Real>
 struct FixedRestitution {
-  static constexpr const char* name = "fixed";
+  static constexpr bool can_spin = false;
   Real e_n[num_walls];
   Real e_t[num_walls];
   // v: incident velocity (v.n < 0), n: unit normal into the gas.
@@ -15,6 +18,28 @@ struct FixedRestitution {
     const Real vn = dot(v, n);
     const Vec3<Real> vt = v - n * vn;
     return vt * e_t[wall] - n * (e_n[wall] * vn);
+  }
+  KOKKOS_INLINE_FUNCTION ImpactOutcome<Real> impact(const Vec3<Real>& v, const Vec3<Real>& omega, const Vec3<Real>& n,
+                                                    int wall, Real /*radius*/, const CounterRng&, std::uint64_t) const {
+    const Real vn = dot(v, n);
+    const Real vt = norm(v - n * vn);
+    return {rebound(v, n, wall), omega, e_n[wall], e_t[wall], kmath::atan2(-vn, vt)};
+  }
+};
+
+template <class Real>
+struct WallModelSet {
+  static constexpr bool can_spin = true;
+  WallModel<Real> wall[num_walls];
+  KOKKOS_INLINE_FUNCTION ImpactOutcome<Real> impact(const Vec3<Real>& v, const Vec3<Real>& omega, const Vec3<Real>& n,
+                                                    int w, Real radius, const CounterRng& rng,
+                                                    std::uint64_t draw0) const {
+    return resolve_impact(wall[w], v, omega, n, radius, rng, draw0);
+  }
+  bool any_rotation() const {
+    for (const auto& m : wall)
+      if (needs_rotation(m)) return true;
+    return false;
   }
 };
 

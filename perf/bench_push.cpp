@@ -1,7 +1,8 @@
 // bench_push.cpp: particle-steps per second of the complete push of the flagship scene
-// (gas sampling, drag, gravity, integration, wall impacts, statistics sampling) for 1e5..1e7
-// particles in float and double, through the same run_scene() users call. Prints a table.
-//   spoutflow_bench_push [SCENE] [--max-n N] [--reps R]
+// (gas sampling, drag, gravity, integration, wall impacts, statistics sampling), through the
+// same run_scene() users call. Two tables: 1e5..1e7 particles in float and double; then each
+// wall-impact model at a fixed N, its cost relative to fixed coefficients.
+//   spoutflow_bench_push [SCENE] [--max-n N] [--reps R] [--models-n N] [--models-time T]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -17,12 +18,16 @@ int main(int argc, char** argv) {
   std::string scene_path = "scenes/wurster.toml";
   long long max_n = 10000000;
   int reps = 3;
+  long long models_n = 100000;
+  double models_time = 0.3;   // s simulated: particles circulate, so the wall mix is the flagship's
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--max-n") && i + 1 < argc) max_n = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--models-n") && i + 1 < argc) models_n = std::atoll(argv[++i]);
+    else if (!std::strcmp(argv[i], "--models-time") && i + 1 < argc) models_time = std::atof(argv[++i]);
     else if (argv[i][0] != '-') scene_path = argv[i];
     else if (std::strncmp(argv[i], "--kokkos", 8) != 0) {
-      std::fprintf(stderr, "usage: spoutflow_bench_push [SCENE] [--max-n N] [--reps R] [--kokkos-...]\n");
+      std::fprintf(stderr, "usage: spoutflow_bench_push [SCENE] [--max-n N] [--reps R] [--models-n N] [--models-time T] [--kokkos-...]\n");
       return 2;
     }
   }
@@ -34,7 +39,7 @@ int main(int argc, char** argv) {
     spoutflow::Scene base = spoutflow::load_scene(scene_path);
     std::printf("# spoutflow push benchmark: %s, backend %s x %d, dt = %g s, median of %d\n", scene_path.c_str(),
                 Kokkos::DefaultExecutionSpace::name(), spoutflow::compat::concurrency(), base.dt, reps);
-    std::printf("# particles start at rest in the annulus bed (the scene's injection); warm-up of 10 steps not timed\n");
+    std::printf("# particles start at rest in the annulus bed (the scene's injection, not timed); statistics sampling included\n");
     std::printf("| %10s | %9s | %6s | %16s | %12s | %12s | %10s |\n", "particles", "precision", "steps", "particle-steps/s",
                 "ns/p-step", "B/particle", "MiB");
     std::printf("|-----------:|----------:|-------:|-----------------:|-------------:|-------------:|-----------:|\n");
@@ -59,6 +64,41 @@ int main(int argc, char** argv) {
         const double med = rates[rates.size() / 2];
         std::printf("| %10lld | %9s | %6lld | %16.4g | %12.2f | %12llu | %10.1f |\n", n, spoutflow::to_string(prec),
                     (long long)s.steps, med, 1e9 / med, (unsigned long long)bpp, double(bpp) * double(n) / 1048576.0);
+        std::fflush(stdout);
+      }
+    }
+
+    std::printf("\n# wall-impact models: %lld particles, %.3g s simulated from the bed start, median of %d\n", models_n,
+                models_time, reps);
+    std::printf("| %-17s | %9s | %16s | %14s | %12s | %12s |\n", "wall model", "precision", "particle-steps/s",
+                "cost vs fixed", "impacts/p/s", "B/particle");
+    std::printf("|:------------------|----------:|-----------------:|---------------:|-------------:|-------------:|\n");
+    for (const auto prec : {spoutflow::Precision::float32, spoutflow::Precision::float64}) {
+      double fixed_rate = 0.0;
+      for (const auto& model : spoutflow::wall_model_presets()) {
+        if (model == "polynomial") continue;   // needs user coefficients; same cost as grant-tabakoff
+        spoutflow::Scene s = base;
+        spoutflow::set_wall_model(s, model);
+        s.count = models_n;
+        s.precision = prec;
+        s.steps = 0;
+        s.duration = models_time;
+        s.warmup = 0.0;
+        spoutflow::RunOptions o;
+        o.quiet = true;
+        std::vector<double> rates;
+        spoutflow::RunResult last;
+        for (int r = 0; r < reps; ++r) {
+          last = spoutflow::run_scene(s, o);
+          rates.push_back(last.particle_steps_per_second);
+        }
+        std::sort(rates.begin(), rates.end());
+        const double med = rates[rates.size() / 2];
+        if (model == "fixed") fixed_rate = med;
+        std::printf("| %-17s | %9s | %16.4g | %13.2fx | %12.4g | %12llu |\n", model.c_str(), spoutflow::to_string(prec), med,
+                    fixed_rate > 0 ? fixed_rate / med : 1.0,
+                    double(last.impacts) / (double(models_n) * last.simulated_time),
+                    (unsigned long long)last.bytes_per_particle);
         std::fflush(stdout);
       }
     }

@@ -3,6 +3,7 @@
 // became non-finite or ended inside a wall), 4 I/O failure, 5 not enough memory.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -54,14 +55,50 @@ int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
   const spoutflow::RunResult r = spoutflow::run_scene(s, opts);
   const std::string path = s.output_dir + "/summary.json";
   spoutflow::write_file_atomic(path, spoutflow::summary_json(r));
+  spoutflow::write_file_atomic(s.output_dir + "/impacts.csv", spoutflow::impacts_csv(r));
+  spoutflow::write_file_atomic(s.output_dir + "/zones.csv", spoutflow::zones_csv(r));
   if (!a.quiet) std::cerr << "\n";
   spoutflow::print_summary(r, std::cout);
-  std::cout << "summary written to " << path << "\n";
+  std::cout << "summary written to " << path << " (tables: impacts.csv, zones.csv)\n";
   if (r.errors > 0 || r.wall_violations > 0) {
     std::cerr << "spoutflow: numerical failure: " << r.errors << " particles became non-finite, " << r.wall_violations
               << " ended inside a wall\n";
     return exit_numerics;
   }
+  return exit_ok;
+}
+
+// The same scene and seed with each wall model in turn (every wall gets the preset; the
+// parameters stay those of the scene), and a table of what each does to the velocities.
+int do_compare(const RunArgs& a, const std::vector<std::string>& models, const std::vector<std::string>& kokkos_args) {
+  spoutflow::Scene base = spoutflow::load_scene(a.scene);
+  apply_overrides(base, a);
+  std::vector<spoutflow::Scene> scenes;
+  for (const auto& m : models) {
+    spoutflow::Scene s = base;
+    spoutflow::set_wall_model(s, m);   // throws for an unknown preset or a missing parameter
+    s.output_dir = base.output_dir + "/" + m;
+    spoutflow::validate_scene(s);
+    spoutflow::prepare_output_dir(s.output_dir);
+    scenes.push_back(s);
+  }
+  spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
+  spoutflow::RunOptions opts;
+  opts.quiet = a.quiet;
+  std::vector<spoutflow::RunResult> results;
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    if (!a.quiet) std::cerr << "[spoutflow] compare: " << models[k] << " (" << k + 1 << "/" << scenes.size() << ")\n";
+    results.push_back(spoutflow::run_scene(scenes[k], opts));
+    spoutflow::write_file_atomic(scenes[k].output_dir + "/summary.json", spoutflow::summary_json(results.back()));
+    spoutflow::write_file_atomic(scenes[k].output_dir + "/impacts.csv", spoutflow::impacts_csv(results.back()));
+    spoutflow::write_file_atomic(scenes[k].output_dir + "/zones.csv", spoutflow::zones_csv(results.back()));
+  }
+  const std::string table = spoutflow::compare_table(models, results);
+  std::cout << table;
+  spoutflow::write_file_atomic(base.output_dir + "/compare.csv", spoutflow::compare_csv(models, results));
+  std::cout << "written: " << base.output_dir << "/compare.csv and one folder per model\n";
+  for (const auto& r : results)
+    if (r.errors > 0 || r.wall_violations > 0) return exit_numerics;
   return exit_ok;
 }
 
@@ -88,18 +125,29 @@ int main(int argc, char** argv) {
   app.allow_extras();
 
   RunArgs ra;
-  CLI::App* run = app.add_subcommand("run", "run a scene and write <out>/summary.json");
-  run->allow_extras();
-  run->add_option("scene", ra.scene, "scene file (TOML), e.g. scenes/wurster.toml")->required();
-  run->add_option("--particles,-n", ra.particles, "number of particles (overrides particles.count)")->check(CLI::Range(1ll, 4294967295ll));
-  auto* steps = run->add_option("--steps", ra.steps, "number of time steps (overrides run.steps/duration)")->check(CLI::Range(1ll, (long long)1e12));
-  run->add_option("--time,-t", ra.time, "simulated time in s (overrides run.duration)")->check(CLI::PositiveNumber)->excludes(steps);
-  run->add_option("--warmup", ra.warmup, "simulated seconds before statistics are sampled (overrides run.warmup)")->check(CLI::NonNegativeNumber);
-  run->add_option("--threads", ra.threads, "host threads (OpenMP); default: OMP_NUM_THREADS or all cores")->check(CLI::Range(1, 4096));
-  run->add_option("--seed", ra.seed, "random seed (overrides run.seed)");
-  run->add_option("--out,-o", ra.out, "output folder (overrides output.dir)");
-  run->add_option("--precision", ra.precision, "float or double (overrides run.precision)")->check(CLI::IsMember({"float", "double"}));
-  run->add_flag("--quiet,-q", ra.quiet, "no progress line");
+  // The options every subcommand that runs the scene takes (run, compare).
+  auto add_run_options = [&ra](CLI::App* sub) {
+    sub->allow_extras();
+    sub->add_option("scene", ra.scene, "scene file (TOML), e.g. scenes/wurster.toml")->required();
+    sub->add_option("--particles,-n", ra.particles, "number of particles (overrides particles.count)")->check(CLI::Range(1ll, 4294967295ll));
+    auto* steps = sub->add_option("--steps", ra.steps, "number of time steps (overrides run.steps/duration)")->check(CLI::Range(1ll, (long long)1e12));
+    sub->add_option("--time,-t", ra.time, "simulated time in s (overrides run.duration)")->check(CLI::PositiveNumber)->excludes(steps);
+    sub->add_option("--warmup", ra.warmup, "simulated seconds before statistics are sampled (overrides run.warmup)")->check(CLI::NonNegativeNumber);
+    sub->add_option("--threads", ra.threads, "host threads (OpenMP); default: OMP_NUM_THREADS or all cores")->check(CLI::Range(1, 4096));
+    sub->add_option("--seed", ra.seed, "random seed (overrides run.seed)");
+    sub->add_option("--out,-o", ra.out, "output folder (overrides output.dir)");
+    sub->add_option("--precision", ra.precision, "float or double (overrides run.precision)")->check(CLI::IsMember({"float", "double"}));
+    sub->add_flag("--quiet,-q", ra.quiet, "no progress line");
+  };
+  CLI::App* run = app.add_subcommand("run", "run a scene; writes <out>/summary.json, impacts.csv, zones.csv");
+  add_run_options(run);
+  CLI::App* cmp = app.add_subcommand("compare", "run a scene once per wall-impact model and tabulate the velocities");
+  add_run_options(cmp);
+  std::vector<std::string> models = spoutflow::wall_model_presets();
+  models.erase(std::remove(models.begin(), models.end(), std::string("polynomial")), models.end());
+  cmp->add_option("--wall-models,-m", models, "comma-separated presets (default: all but polynomial)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(spoutflow::wall_model_presets()));
 
   std::string vpath;
   CLI::App* val = app.add_subcommand("validate", "check a scene without running it (reports the memory estimate)");
@@ -112,7 +160,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? exit_ok : exit_input;
   }
   std::vector<std::string> kokkos_args;
-  for (const auto* sub : {&app, static_cast<CLI::App*>(run)}) {
+  for (const auto* sub : {&app, static_cast<CLI::App*>(run), cmp}) {
     for (const auto& extra : sub->remaining()) {
       if (extra.rfind("--kokkos", 0) != 0) {
         std::cerr << "spoutflow: unknown argument '" << extra << "' (see spoutflow --help)\n";
@@ -124,6 +172,7 @@ int main(int argc, char** argv) {
 
   try {
     if (run->parsed()) return do_run(ra, kokkos_args);
+    if (cmp->parsed()) return do_compare(ra, models, kokkos_args);
     return do_validate(vpath);
   } catch (const spoutflow::ResourceError& e) {
     std::cerr << "spoutflow: " << e.what() << "\n";

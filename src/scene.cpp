@@ -5,6 +5,7 @@
 //
 // Every message reads "FILE:LINE:COL: KEY = VALUE: what is allowed". It has no LINE:COL when
 // no position is known: in validate_scene, or when every key a rule involves kept its default.
+// FILE is the file the key is in: with `extends`, that may be a base file of the one loaded.
 #include "scene.hpp"
 
 #include <toml++/toml.h>
@@ -75,17 +76,73 @@ const char* to_string(RegionKind k) {
   }
   return "?";
 }
+const char* to_string(NormalLaw k) {
+  switch (k) {
+    case NormalLaw::fixed: return "fixed";
+    case NormalLaw::grant_tabakoff: return "grant-tabakoff";
+    case NormalLaw::forder: return "forder";
+    case NormalLaw::polynomial: return "polynomial";
+    case NormalLaw::thornton_ning: return "thornton-ning";
+    case NormalLaw::power_law: return "power-law";
+  }
+  return "?";
+}
+const char* to_string(TangentialLaw k) {
+  switch (k) {
+    case TangentialLaw::fixed: return "fixed";
+    case TangentialLaw::grant_tabakoff: return "grant-tabakoff";
+    case TangentialLaw::forder: return "forder";
+    case TangentialLaw::polynomial: return "polynomial";
+    case TangentialLaw::friction: return "friction";
+  }
+  return "?";
+}
 
 namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
 // ---------------------------------------------------------------------------------------------
+// Wall-model presets: what `model` in [walls.NAME] stands for
+
+struct Preset {
+  const char* name;
+  NormalLaw normal;
+  TangentialLaw tangential;
+  bool rough;
+};
+
+constexpr Preset presets[] = {
+    {"fixed", NormalLaw::fixed, TangentialLaw::fixed, false},                           // PHYSICS.md 2.1
+    {"grant-tabakoff", NormalLaw::grant_tabakoff, TangentialLaw::grant_tabakoff, false},  // 2.2
+    {"forder", NormalLaw::forder, TangentialLaw::forder, false},                        // 2.3
+    {"polynomial", NormalLaw::polynomial, TangentialLaw::polynomial, false},            // user coefficients
+    {"thornton-ning", NormalLaw::thornton_ning, TangentialLaw::fixed, false},           // 2.6
+    {"power-law", NormalLaw::power_law, TangentialLaw::fixed, false},                   // 2.8
+    {"hard-sphere", NormalLaw::fixed, TangentialLaw::friction, false},                  // 2.4
+    {"sommerfeld-huber", NormalLaw::fixed, TangentialLaw::friction, true},              // 2.5
+};
+
+const Preset* find_preset(std::string_view name) {
+  for (const Preset& p : presets)
+    if (name == p.name) return &p;
+  return nullptr;
+}
+
+void apply(const Preset& p, WallSpec& w) {
+  w.model = p.name;
+  w.normal = p.normal;
+  w.tangential = p.tangential;
+  w.rough = p.rough;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Values and how messages print them
 
 using Vec3d = std::array<double, 3>;
+using Reals = std::vector<double>;
 // One key's value, read from a file or from a Scene. Choices travel as their TOML spelling.
-using Value = std::variant<double, std::int64_t, std::string, Vec3d>;
+using Value = std::variant<double, std::int64_t, std::string, Vec3d, Reals>;
 
 std::string number(double v) {
   char buf[32];
@@ -117,6 +174,11 @@ std::string show(const Value& v) {
     std::string operator()(const std::string& s) const { return in_quotes(s); }
     std::string operator()(const Vec3d& a) const {
       return "[" + number(a[0]) + ", " + number(a[1]) + ", " + number(a[2]) + "]";
+    }
+    std::string operator()(const Reals& a) const {
+      std::string out = "[";
+      for (std::size_t i = 0; i < a.size(); ++i) out += (i ? ", " : "") + number(a[i]);
+      return out + "]";
     }
   };
   return std::visit(Printer{}, v);
@@ -177,15 +239,17 @@ std::string describe(const Limits& l, bool integral) {
 // ---------------------------------------------------------------------------------------------
 // The schema: one Key per scene-file key, grouped in Sections (one per TOML table)
 
-enum class Kind { real, integer, choice, text, vec3 };
+enum class Kind { real, integer, choice, text, vec3, reals };
 
 struct Key {
   std::string name;                  // inside its table
   Kind kind = Kind::real;
-  Limits limits;                     // real, integer, and each vec3 component
+  Limits limits;                     // real, integer, and each vec3 or reals element
   std::string unit;                  // "" when dimensionless
   std::vector<std::string> choices;  // choice
-  std::optional<double> unset;       // a stored value meaning "absent: derive it"; never valid in a file
+  std::size_t max_items = 0;         // reals: 1 to max_items numbers
+  std::optional<Value> unset;        // a stored value meaning "absent: derive it"; never valid in a file
+  std::vector<std::string> also_sets;  // other keys of its table that storing it sets (a wall's model)
   std::function<void(Scene&, const Value&)> store;
   std::function<Value(const Scene&)> load;  // empty when nothing of it stays in the Scene to re-check
 };
@@ -275,33 +339,99 @@ Key vec3(const char* name, Limits each, const char* unit, Field field) {
   return k;
 }
 
-Key absent_means(double unset, Key k) {
-  k.unset = unset;
+// 1 to max_items numbers, each within `each`; the empty array stands for "absent".
+template <class Field>
+Key reals(const char* name, std::size_t max_items, Limits each, const char* unit, Field field) {
+  Key k = make_key(Kind::reals, name, each, unit);
+  k.max_items = max_items;
+  k.unset = Value(Reals{});
+  k.store = [field](Scene& s, const Value& v) { field(s) = std::get<Reals>(v); };
+  k.load = [field](const Scene& s) { return Value(Reals(field(s))); };
   return k;
 }
 
-// [walls.<name>]; wall < 0 is [walls.default], which writes every wall and keeps nothing of
-// its own (the walls it filled are re-checked instead).
-Section wall_section(int wall) {
-  auto coefficient = [wall](const char* name, double WallSpec::*member) {
-    Key k = make_key(Kind::real, name, between(0.0, 1.0), "");
-    if (wall < 0) {
-      k.store = [member](Scene& s, const Value& v) {
-        for (WallSpec& w : s.walls) w.*member = std::get<double>(v);
-      };
-    } else {
-      k.store = [wall, member](Scene& s, const Value& v) { s.walls[wall].*member = std::get<double>(v); };
-      k.load = [wall, member](const Scene& s) { return Value(s.walls[wall].*member); };
-    }
-    return k;
-  };
-  // Only "fixed" exists so far; the key is accepted now so that files stay valid when more come.
-  Key model = make_key(Kind::choice, "model", {}, "");
-  model.choices = {"fixed"};
-  model.store = [](Scene&, const Value&) {};
+// A bool spelled as a choice of two words.
+template <class Field>
+Key flag(const char* name, const char* off, const char* on, Field field) {
+  Key k = make_key(Kind::choice, name, {}, "");
+  k.choices = {off, on};
+  k.store = [on = std::string(on), field](Scene& s, const Value& v) { field(s) = std::get<std::string>(v) == on; };
+  k.load = [off, on, field](const Scene& s) { return Value(std::string(field(s) ? on : off)); };
+  return k;
+}
 
-  const std::string name = wall < 0 ? "default" : wall_name(wall);
-  return {"walls." + name, {model, coefficient("e_n", &WallSpec::e_n), coefficient("e_t", &WallSpec::e_t)}};
+Key absent_means(Value unset, Key k) {
+  k.unset = std::move(unset);
+  return k;
+}
+
+// A key of [walls.<name>] for wall id `wall`: make(wall_of) builds it, where wall_of(scene) is
+// that wall's WallSpec. [walls.default] (wall < 0) stores into every wall and keeps nothing of
+// its own: the walls it filled are re-checked instead.
+template <class Make>
+Key wall_key(int wall, Make make) {
+  auto wall_of = [](int w) { return [w](auto& s) -> auto& { return s.walls[static_cast<std::size_t>(w)]; }; };
+  if (wall >= 0) return make(wall_of(wall));
+  Key k = make(wall_of(0));
+  std::vector<std::function<void(Scene&, const Value&)>> stores;
+  for (int w = 0; w < num_walls; ++w) stores.push_back(make(wall_of(w)).store);
+  k.store = [stores](Scene& s, const Value& v) {
+    for (const auto& store : stores) store(s, v);
+  };
+  k.load = nullptr;
+  return k;
+}
+
+// `model`: a preset sets the laws and the roughness (the loader reads it before the other keys
+// of its table, so that an explicit `normal`, `tangential` or `roughness` there wins).
+template <class WallOf>
+Key preset_key(WallOf wall_of) {
+  Key k = make_key(Kind::choice, "model", {}, "");
+  for (const Preset& p : presets) k.choices.push_back(p.name);
+  k.also_sets = {"normal", "tangential", "roughness"};
+  k.store = [wall_of](Scene& s, const Value& v) { apply(*find_preset(std::get<std::string>(v)), wall_of(s)); };
+  k.load = [wall_of](const Scene& s) { return Value(std::string(wall_of(s).model)); };
+  return k;
+}
+
+// [walls.<name>]; wall < 0 is [walls.default]. PHYSICS.md 2 describes the laws.
+Section wall_section(int wall) {
+  std::vector<Key> keys;
+#define WALL_KEY(...) keys.push_back(wall_key(wall, [&](auto wall_of) { return __VA_ARGS__; }))
+#define WALL_FIELD(member) [wall_of](auto& s) -> auto& { return wall_of(s).member; }
+  const Limits coefficient = between(0.0, 1.0), modulus = between(1e6, 1e13), poisson = between(0.0, 0.5);
+  const Limits roughness = between(0.0, 1e-2);
+  WALL_KEY(preset_key(wall_of));
+  WALL_KEY(choice("normal",
+                  {NormalLaw::fixed, NormalLaw::grant_tabakoff, NormalLaw::forder, NormalLaw::polynomial,
+                   NormalLaw::thornton_ning, NormalLaw::power_law},
+                  WALL_FIELD(normal)));
+  WALL_KEY(choice("tangential",
+                  {TangentialLaw::fixed, TangentialLaw::grant_tabakoff, TangentialLaw::forder,
+                   TangentialLaw::polynomial, TangentialLaw::friction},
+                  WALL_FIELD(tangential)));
+  WALL_KEY(flag("roughness", "none", "sommerfeld-huber", WALL_FIELD(rough)));
+  WALL_KEY(real("e_n", coefficient, "", WALL_FIELD(e_n)));
+  WALL_KEY(real("e_t", coefficient, "", WALL_FIELD(e_t)));
+  WALL_KEY(reals("en_coeffs", max_poly, {}, "", WALL_FIELD(en_coeffs)));
+  WALL_KEY(reals("et_coeffs", max_poly, {}, "", WALL_FIELD(et_coeffs)));
+  WALL_KEY(absent_means(-1.0, real("yield_velocity", above(0.0).upto(100.0), "m/s", WALL_FIELD(yield_velocity))));
+  WALL_KEY(real("youngs_modulus", modulus, "Pa", WALL_FIELD(youngs_modulus)));
+  WALL_KEY(real("poisson_ratio", poisson, "", WALL_FIELD(poisson_ratio)));
+  WALL_KEY(real("wall_youngs_modulus", modulus, "Pa", WALL_FIELD(wall_youngs_modulus)));
+  WALL_KEY(real("wall_poisson_ratio", poisson, "", WALL_FIELD(wall_poisson_ratio)));
+  WALL_KEY(real("yield_pressure", between(1e5, 1e11), "Pa", WALL_FIELD(yield_pressure)));
+  WALL_KEY(absent_means(-1.0, real("power_a", above(0.0).upto(10.0), "", WALL_FIELD(power_a))));
+  WALL_KEY(real("power_b", between(0.0, 2.0), "", WALL_FIELD(power_b)));
+  WALL_KEY(real("friction", between(0.0, 2.0), "", WALL_FIELD(friction)));
+  WALL_KEY(real("tangential_restitution", between(-1.0, 1.0), "", WALL_FIELD(tangential_restitution)));
+  WALL_KEY(real("roughness_angle", between(0.0, 45.0), "deg", WALL_FIELD(roughness_angle)));
+  WALL_KEY(real("roughness_ra", roughness, "m", WALL_FIELD(roughness_ra)));
+  WALL_KEY(real("roughness_rq", roughness, "m", WALL_FIELD(roughness_rq)));
+  WALL_KEY(real("roughness_rsm", roughness, "m", WALL_FIELD(roughness_rsm)));
+#undef WALL_FIELD
+#undef WALL_KEY
+  return {"walls." + std::string(wall < 0 ? "default" : wall_name(wall)), std::move(keys)};
 }
 
 const std::vector<Section>& schema() {
@@ -398,6 +528,7 @@ std::vector<std::string> children(const std::string& path) {
     const std::string child = rest.substr(0, rest.find('.'));
     if (std::find(out.begin(), out.end(), child) == out.end()) out.push_back(child);
   }
+  if (path.empty()) out.push_back("extends");  // taken out before the schema applies, see read_tree
   return out;
 }
 
@@ -407,6 +538,41 @@ const Key& key_named(std::string_view dotted) {
   const Key* key = sec ? sec->find(dotted.substr(dot + 1)) : nullptr;
   if (!key || !key->load) throw std::logic_error("scene.cpp: a rule names an unknown key " + std::string(dotted));
   return *key;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Did-you-mean
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const bool same =
+          std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
+      const std::size_t next = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = row[j];
+      row[j] = next;
+    }
+  }
+  return row[b.size()];
+}
+
+// The allowed word nearest to `word`, if near enough to be the one meant.
+const std::string* nearest(std::string_view word, const std::vector<std::string>& allowed) {
+  const std::string* best = nullptr;
+  std::size_t best_distance = 0;
+  for (const std::string& c : allowed) {
+    const std::size_t d = edit_distance(word, c);
+    if (!best || d < best_distance) {
+      best = &c;
+      best_distance = d;
+    }
+  }
+  // About one typo per three letters; further off, a guess would mislead more than help.
+  return best && best_distance <= std::max<std::size_t>(1, word.size() / 3) ? best : nullptr;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -420,6 +586,10 @@ std::string one_of(const Key& k) {
   return out;
 }
 
+std::string items(const Key& k) {
+  return "must be an array of 1 to " + std::to_string(k.max_items) + " numbers" + unit_suffix(k);
+}
+
 // What to say when the file gives a value of the wrong type.
 std::string type_rule(const Key& k) {
   switch (k.kind) {
@@ -428,6 +598,7 @@ std::string type_rule(const Key& k) {
     case Kind::choice: return one_of(k);
     case Kind::text: return "must be a non-empty string";
     case Kind::vec3: return "must be an array of 3 numbers" + unit_suffix(k);
+    case Kind::reals: return items(k);
   }
   return "?";
 }
@@ -462,6 +633,17 @@ std::optional<Value> read(const Key& k, const toml::node& n) {
       }
       return Value(v);
     }
+    case Kind::reals: {  // any length: the range check judges it, as it does a Scene's
+      const toml::array* a = n.as_array();
+      if (!a) return std::nullopt;
+      Reals v;
+      for (const toml::node& x : *a) {
+        const auto c = as_number(x);
+        if (!c) return std::nullopt;
+        v.push_back(*c);
+      }
+      return Value(v);
+    }
   }
   return std::nullopt;
 }
@@ -478,13 +660,24 @@ std::string violation(const Key& k, const Value& v) {
       return k.limits.admits(double(std::get<std::int64_t>(v))) ? "" : "must be " + describe(k.limits, true);
     case Kind::choice: {
       const std::string& s = std::get<std::string>(v);
-      return std::find(k.choices.begin(), k.choices.end(), s) != k.choices.end() ? "" : one_of(k);
+      if (std::find(k.choices.begin(), k.choices.end(), s) != k.choices.end()) return "";
+      const std::string* best = nearest(s, k.choices);
+      return one_of(k) + (best ? " (did you mean " + in_quotes(*best) + "?)" : "");
     }
     case Kind::text: return std::get<std::string>(v).empty() ? "must be a non-empty string" : "";
     case Kind::vec3:
       for (const double c : std::get<Vec3d>(v))
         if (!k.limits.admits(c)) return "each component must be " + describe(k.limits, false) + unit_suffix(k);
       return "";
+    case Kind::reals: {
+      const Reals& r = std::get<Reals>(v);
+      if (r.empty() || r.size() > k.max_items) return items(k);
+      const std::string range = describe(k.limits, false);
+      for (const double c : r)
+        if (!k.limits.admits(c))
+          return "each element must be " + (range.empty() ? "a finite number" : range) + unit_suffix(k);
+      return "";
+    }
   }
   return "?";
 }
@@ -492,62 +685,56 @@ std::string violation(const Key& k, const Value& v) {
 // ---------------------------------------------------------------------------------------------
 // Where messages point
 
+std::string table_of(std::string_view dotted) { return std::string(dotted.substr(0, dotted.rfind('.'))); }
+std::string leaf_of(std::string_view dotted) { return std::string(dotted.substr(dotted.rfind('.') + 1)); }
+
+struct Where {
+  std::string file;
+  toml::source_position at;
+};
+
 class Report {
  public:
   explicit Report(std::string source) : source_(std::move(source)) {}
 
-  void note(const std::string& dotted, const toml::source_position& at) { at_[dotted] = at; }
-  std::optional<toml::source_position> position(std::string_view dotted) const {
+  // toml++ gives each node the path of the file it was parsed from.
+  Where where(const toml::source_region& r) const { return {r.path ? *r.path : source_, r.begin}; }
+
+  void note(const std::string& dotted, const toml::source_region& r) { at_[dotted] = where(r); }
+  std::optional<Where> position(std::string_view dotted) const {
     const auto it = at_.find(dotted);
     if (it == at_.end()) return std::nullopt;
     return it->second;
   }
 
-  [[noreturn]] void fail(const std::optional<toml::source_position>& at, const std::string& text) const {
+  // The file key that last set a wall's key: "walls.top.e_n" may come from "walls.default.e_n",
+  // "walls.top.normal" from "walls.top.model".
+  void set_origin(const std::string& dotted, const std::string& from) { origin_[dotted] = from; }
+  std::optional<std::string> origin(std::string_view dotted) const {
+    const auto it = origin_.find(dotted);
+    if (it == origin_.end()) return std::nullopt;
+    return it->second;
+  }
+
+  [[noreturn]] void fail(const std::optional<Where>& at, const std::string& text) const {
     std::string where = source_;
-    if (at) where += ":" + std::to_string(at->line) + ":" + std::to_string(at->column);
+    if (at) where = at->file + ":" + std::to_string(at->at.line) + ":" + std::to_string(at->at.column);
     throw SceneError(where + ": " + text);
   }
+  [[noreturn]] void fail(const toml::source_region& r, const std::string& text) const { fail(where(r), text); }
 
  private:
   std::string source_;
-  std::map<std::string, toml::source_position, std::less<>> at_;
+  std::map<std::string, Where, std::less<>> at_;
+  std::map<std::string, std::string, std::less<>> origin_;
 };
 
 // ---------------------------------------------------------------------------------------------
-// Did-you-mean
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const bool same =
-          std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
-      const std::size_t next = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
-      diagonal = row[j];
-      row[j] = next;
-    }
-  }
-  return row[b.size()];
-}
+// Suggestions for unknown keys
 
 std::string suggestion(std::string_view word, const std::string& path) {
   const std::vector<std::string> allowed = children(path);
-  const std::string* best = nullptr;
-  std::size_t best_distance = 0;
-  for (const std::string& c : allowed) {
-    const std::size_t d = edit_distance(word, c);
-    if (!best || d < best_distance) {
-      best = &c;
-      best_distance = d;
-    }
-  }
-  // About one typo per three letters; further off, a guess would mislead more than help.
-  if (best && best_distance <= std::max<std::size_t>(1, word.size() / 3))
-    return " (did you mean " + in_quotes(*best) + "?)";
+  if (const std::string* best = nearest(word, allowed)) return " (did you mean " + in_quotes(*best) + "?)";
   // A key put in the wrong table, such as gravity under [run].
   for (const Section& s : schema())
     if (s.name != path && s.find(word)) return " (did you mean " + in_quotes(join(s.name, word)) + "?)";
@@ -559,6 +746,8 @@ std::string suggestion(std::string_view word, const std::string& path) {
 // ---------------------------------------------------------------------------------------------
 // Reading a file's tables into a Scene
 
+bool is_wall_table(std::string_view path) { return path.rfind("walls.", 0) == 0; }
+
 class Loader {
  public:
   Loader(Scene& scene, Report& report) : scene_(scene), report_(report) {}
@@ -566,16 +755,19 @@ class Loader {
   void table(const toml::table& t, const std::string& path) {
     std::vector<std::pair<const toml::key*, const toml::node*>> entries;
     for (auto&& [k, n] : t) entries.emplace_back(&k, &n);
-    // [walls.default] must fill every wall before the named walls override it, whatever the
-    // order in the file.
-    std::stable_partition(entries.begin(), entries.end(), [](const auto& e) { return e.first->str() == "default"; });
+    // [walls.default] must fill every wall before the named walls override it, and a wall's
+    // preset must set its laws before explicit laws override them, whatever the order in the file.
+    std::stable_partition(entries.begin(), entries.end(), [&path](const auto& e) {
+      const std::string_view name = e.first->str();
+      return (path == "walls" && name == "default") || (is_wall_table(path) && name == "model");
+    });
     for (const auto& [k, n] : entries) entry(*k, *n, path);
   }
 
  private:
   void entry(const toml::key& k, const toml::node& n, const std::string& path) {
     const std::string dotted = join(path, k.str());
-    const toml::source_position at = k.source().begin;
+    const toml::source_region& at = k.source();
     report_.note(dotted, at);
     const Section* section = find_section(path);
     if (const Key* key = section ? section->find(k.str()) : nullptr) {
@@ -590,12 +782,28 @@ class Loader {
     }
   }
 
-  void value(const Key& key, const std::string& dotted, const toml::node& n, const toml::source_position& at) {
+  void value(const Key& key, const std::string& dotted, const toml::node& n, const toml::source_region& at) {
     const std::optional<Value> v = read(key, n);
     if (!v) report_.fail(at, dotted + " = " + show(n) + ": " + type_rule(key));
     if (const std::string why = violation(key, *v); !why.empty())
       report_.fail(at, dotted + " = " + show(n) + ": " + why);
     key.store(scene_, *v);
+    if (is_wall_table(table_of(dotted))) note_origin(key, dotted);
+  }
+
+  // Which walls' keys this one set, for messages about rules between keys.
+  void note_origin(const Key& key, const std::string& dotted) {
+    const std::string table = table_of(dotted);
+    std::vector<std::string> walls;
+    if (table == "walls.default") {
+      for (int w = 0; w < num_walls; ++w) walls.push_back(std::string("walls.") + wall_name(w));
+    } else {
+      walls.push_back(table);
+    }
+    for (const std::string& wall : walls) {
+      report_.set_origin(join(wall, key.name), dotted);
+      for (const std::string& other : key.also_sets) report_.set_origin(join(wall, other), dotted);
+    }
   }
 
   Scene& scene_;
@@ -610,7 +818,7 @@ void check_each_key(const Scene& s, const Report& report) {
     for (const Key& k : sec.keys) {
       if (!k.load) continue;
       const Value v = k.load(s);
-      if (k.unset && std::holds_alternative<double>(v) && std::get<double>(v) == *k.unset) continue;
+      if (k.unset && v == *k.unset) continue;
       const std::string dotted = join(sec.name, k.name);
       if (const std::string why = violation(k, v); !why.empty())
         report.fail(report.position(dotted), dotted + " = " + show(v) + ": " + why);
@@ -624,13 +832,31 @@ class Rules {
  public:
   Rules(const Scene& s, const Report& report) : scene_(s), report_(report) {}
 
-  void require(bool ok, std::initializer_list<std::string_view> keys, const std::string& what) const {
+  void require(bool ok, std::initializer_list<std::string> keys, const std::string& what) const {
     if (ok) return;
+    // A wall's key is shown as the file key that set it ("walls.default.model" for the law
+    // "walls.top.normal"); one the file left unset, in the table the others came from, which is
+    // where it would have to go.
+    std::vector<std::string> shown;
+    std::string home;
+    for (const std::string& key : keys) {
+      const std::optional<std::string> from = report_.origin(key);
+      shown.push_back(from ? *from : key);
+      if (from && home.empty()) home = table_of(*from);
+    }
     std::string text;
-    std::optional<toml::source_position> at;
-    for (const std::string_view key : keys) {
-      text += (text.empty() ? "" : ", ") + std::string(key) + " = " + show(key_named(key).load(scene_));
-      if (!at) at = report_.position(key);
+    std::optional<Where> at;
+    std::vector<std::string> done;
+    std::size_t i = 0;
+    for (const std::string& key : keys) {
+      std::string name = shown[i++];
+      if (name == key && !report_.origin(key) && !home.empty()) name = join(home, leaf_of(key));
+      if (std::find(done.begin(), done.end(), name) != done.end()) continue;
+      done.push_back(name);
+      // The value is the Scene's, of the key of the same name in the key's own table.
+      const Value v = key_named(join(table_of(key), leaf_of(name))).load(scene_);
+      text += (text.empty() ? "" : ", ") + name + " = " + show(v);
+      if (!at) at = report_.position(name);
     }
     report_.fail(at, text + ": " + what);
   }
@@ -639,6 +865,27 @@ class Rules {
   const Scene& scene_;
   const Report& report_;
 };
+
+// The laws' parameters: what a wall's model needs besides the keys' own ranges.
+void check_walls(const Scene& s, const Report& report) {
+  const Rules rule(s, report);
+  for (int w = 0; w < num_walls; ++w) {
+    const WallSpec& m = s.walls[static_cast<std::size_t>(w)];
+    const std::string t = std::string("walls.") + wall_name(w) + ".";
+    rule.require(m.normal != NormalLaw::polynomial || !m.en_coeffs.empty(), {t + "normal", t + "en_coeffs"},
+                 "the polynomial normal law needs en_coeffs, 1 to " + std::to_string(max_poly) +
+                     " numbers c0.. of e_n(theta) = sum c_k theta^k (theta in rad from the wall)");
+    rule.require(m.tangential != TangentialLaw::polynomial || !m.et_coeffs.empty(), {t + "tangential", t + "et_coeffs"},
+                 "the polynomial tangential law needs et_coeffs, 1 to " + std::to_string(max_poly) +
+                     " numbers c0.. of e_t(theta) = sum c_k theta^k (theta in rad from the wall)");
+    // roughness_ra > 0 selects the profile, which then needs all three of its lengths.
+    const bool profile = m.roughness_rq > 0.0 && m.roughness_rsm > 0.0;
+    rule.require(!m.rough || (m.roughness_ra > 0.0 ? profile : m.roughness_angle > 0.0),
+                 {t + "roughness", t + "roughness_angle", t + "roughness_ra", t + "roughness_rq", t + "roughness_rsm"},
+                 "a rough wall needs roughness_angle > 0, or roughness_ra, roughness_rq and roughness_rsm all > 0 "
+                 "(Sommerfeld & Huber's profile, used when roughness_ra > 0)");
+  }
+}
 
 // Radius of the gas region's outer wall at height z: the cone below cone_height, else the vessel.
 double outer_radius_at(const SpoutBedParams& g, double z) {
@@ -757,18 +1004,120 @@ void check_across_keys(const Scene& s, const Report& report) {
 void check(const Scene& s, const Report& report) {
   check_each_key(s, report);
   check_across_keys(s, report);
+  check_walls(s, report);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files, and `extends`
+
+constexpr std::size_t max_extends_depth = 8;
+
+// A scene file's text, or nullopt with the reason in `why` and maybe a detail in `note`.
+std::optional<std::string> read_text(const std::string& path, std::string& why, std::string& note) {
+  // A directory opens fine as a stream on Linux and then reads as an empty, valid scene.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    why = "cannot open scene file";
+    note = "a directory";
+    return std::nullopt;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    why = "cannot open scene file";
+    return std::nullopt;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();  // an empty file is a valid scene of defaults
+  if (in.bad()) {
+    why = "cannot read scene file";
+    return std::nullopt;
+  }
+  return text.str();
+}
+
+std::filesystem::path canonical_or_not(const std::filesystem::path& p) {
+  std::error_code ec;
+  std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
+  return ec ? p.lexically_normal() : c;
+}
+
+// Puts top's keys into base: a table in both is merged key by key; anything else in top replaces
+// base's, key included, so that positions point into the file that set the value. Moving the
+// nodes keeps their source (toml++ drops it on copies).
+void merge_into(toml::table& base, toml::table&& top) {
+  for (auto&& [k, n] : top) {
+    toml::node* mine = base.get(k.str());
+    if (mine && mine->is_table() && n.is_table()) {
+      merge_into(*mine->as_table(), std::move(*n.as_table()));
+      continue;
+    }
+    base.erase(k.str());
+    base.insert(toml::key(k), std::move(n));
+  }
+}
+
+// The parsed tree of one file, with its `extends` chain merged under it. `chain` holds the files
+// that extend this one (outermost first), canonical, for finding cycles.
+toml::table read_tree(std::string_view text, const std::string& name, std::vector<std::filesystem::path>& chain,
+                      std::vector<std::string>& names, const Report& report) {
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view(name));
+  } catch (const toml::parse_error& e) {
+    report.fail(e.source(), "TOML syntax error: " + std::string(e.description()));
+  }
+  const auto it = root.find("extends");
+  if (it == root.end()) return root;
+
+  const toml::source_region& at = it->first.source();
+  const toml::node& node = it->second;
+  const auto* base_name = node.as_string();
+  if (!base_name || base_name->get().empty())
+    report.fail(at, "extends = " + show(node) + ": must be a non-empty string, the base scene file (relative to " +
+                        name + ")");
+  const std::string rel = base_name->get();
+  const std::string said = "extends = " + in_quotes(rel);
+  const std::filesystem::path base = (std::filesystem::path(name).parent_path() / rel).lexically_normal();
+  const std::filesystem::path canonical = canonical_or_not(base);
+
+  auto trail = [&names](const std::string& last) {
+    std::string out;
+    for (const std::string& n : names) out += n + " -> ";
+    return out + last;
+  };
+  if (std::find(chain.begin(), chain.end(), canonical) != chain.end())
+    report.fail(at, said + ": extends cycle: " + trail(base.string()));
+  if (chain.size() > max_extends_depth)
+    report.fail(at, said + ": more than " + std::to_string(max_extends_depth) +
+                        " levels of extends: " + trail(base.string()));
+
+  std::string why, note;
+  const std::optional<std::string> base_text = read_text(base.string(), why, note);
+  if (!base_text) {
+    std::error_code ec;
+    const std::filesystem::path full = std::filesystem::absolute(base, ec).lexically_normal();
+    report.fail(at, said + ": " + why + " " + rel + " (resolved to " + (ec ? base : full).string() +
+                        (note.empty() ? "" : ", " + note) + ")");
+  }
+
+  chain.push_back(canonical);
+  names.push_back(base.string());
+  toml::table tree = read_tree(*base_text, base.string(), chain, names, report);
+  chain.pop_back();
+  names.pop_back();
+
+  root.erase(it);
+  merge_into(tree, std::move(root));
+  return tree;
 }
 
 }  // namespace
 
 Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
   Report report(source_name);
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, std::string_view(source_name));
-  } catch (const toml::parse_error& e) {
-    report.fail(e.source().begin, "TOML syntax error: " + std::string(e.description()));
-  }
+  std::vector<std::filesystem::path> chain{canonical_or_not(source_name)};
+  std::vector<std::string> names{source_name};
+  const toml::table root = read_tree(toml_text, source_name, chain, names, report);
   Scene scene;
   scene.source = source_name;
   Loader(scene, report).table(root, "");
@@ -777,17 +1126,28 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
 }
 
 Scene load_scene(const std::string& path) {
-  // A directory opens fine as a stream on Linux and then reads as an empty, valid scene.
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": cannot open scene file (a directory)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(path + ": cannot open scene file");
-  std::ostringstream text;
-  text << in.rdbuf();  // an empty file is a valid scene of defaults
-  if (in.bad()) throw SceneError(path + ": cannot read scene file");
-  return parse_scene(text.str(), path);
+  std::string why, note;
+  const std::optional<std::string> text = read_text(path, why, note);
+  if (!text) throw SceneError(path + ": " + why + (note.empty() ? "" : " (" + note + ")"));
+  return parse_scene(*text, path);
 }
 
 void validate_scene(const Scene& s) { check(s, Report(s.source)); }
+
+std::vector<std::string> wall_model_presets() {
+  std::vector<std::string> out;
+  for (const Preset& p : presets) out.push_back(p.name);
+  return out;
+}
+
+void set_wall_model(Scene& s, const std::string& preset) {
+  const Key& model = *find_section("walls.default")->find("model");
+  if (const std::string why = violation(model, Value(preset)); !why.empty())
+    throw SceneError(s.source + ": wall model " + in_quotes(preset) + ": " + why);
+  Scene next = s;
+  for (WallSpec& w : next.walls) apply(*find_preset(preset), w);
+  check_walls(next, Report(s.source + ": wall model " + in_quotes(preset)));
+  s = std::move(next);
+}
 
 }  // namespace spoutflow

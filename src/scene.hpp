@@ -6,7 +6,9 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "impact_models.hpp"
 #include "spout_bed.hpp"
 
 namespace spoutflow {
@@ -23,10 +25,25 @@ enum class DragKind { schiller_naumann, stokes, none };
 enum class GasKind { analytic, quiescent };
 enum class RegionKind { annulus, tube, cylinder };
 
+// [walls.<name>]: how a wall returns particles (PHYSICS.md 2). A preset (`model`) picks the
+// normal and tangential laws and the roughness; the other fields are the laws' parameters.
 struct WallSpec {
-  // model "fixed": v'_n = -e_n v_n, v'_t = e_t v_t (PHYSICS.md 2.1)
-  double e_n = 0.9;
-  double e_t = 1.0;
+  std::string model = "fixed";   // the preset named in the file (shown in summaries)
+  NormalLaw normal = NormalLaw::fixed;
+  TangentialLaw tangential = TangentialLaw::fixed;
+  bool rough = false;            // Sommerfeld-Huber virtual-wall tilt on top of the laws
+  double e_n = 0.9, e_t = 1.0;   // fixed laws
+  std::vector<double> en_coeffs, et_coeffs;   // polynomial laws, theta in rad from the wall, c0..c5
+  double yield_velocity = -1.0;  // m/s, Thornton-Ning; < 0: from the material keys below
+  double youngs_modulus = 70e9, poisson_ratio = 0.24;            // particle (glass)
+  double wall_youngs_modulus = 200e9, wall_poisson_ratio = 0.3;  // wall (steel)
+  double yield_pressure = 1e9;                                   // Pa, particle yield (limiting contact) pressure
+  double power_a = -1.0;         // power law e = min(1, a v^-b); < 0: a = e_n (so e(1 m/s) = e_n)
+  double power_b = 0.25;         // plastic scaling, PHYSICS 2.6/2.8
+  double friction = 0.3;         // Coulomb mu_w (hard-sphere model)
+  double tangential_restitution = 0.0;   // Walton's beta0 in [-1, 1]
+  double roughness_angle = 0.0;  // deg, std dev of the wall tilt; used when roughness_ra == 0
+  double roughness_ra = 0.0, roughness_rq = 0.0, roughness_rsm = 0.0;   // m; when ra > 0 the tilt follows Sommerfeld & Huber
 };
 
 struct Scene {
@@ -79,7 +96,9 @@ struct Scene {
   std::int64_t total_steps() const;
 };
 
-// Parses and validates a scene; throws SceneError.
+// Parses and validates a scene; throws SceneError. A top-level `extends = "base.toml"` (relative
+// to the file that has it) parses the base first and merges this file's tables on top of it.
+// parse_scene resolves such a path against the directory of source_name.
 Scene parse_scene(std::string_view toml_text, const std::string& source_name);
 Scene load_scene(const std::string& path);
 
@@ -91,5 +110,15 @@ const char* to_string(IntegratorKind);
 const char* to_string(DragKind);
 const char* to_string(GasKind);
 const char* to_string(RegionKind);
+const char* to_string(NormalLaw);
+const char* to_string(TangentialLaw);
+
+// The wall-model presets `model` accepts, in the order messages list them.
+std::vector<std::string> wall_model_presets();
+
+// Applies a preset (normal and tangential laws, roughness) to every wall and keeps every
+// parameter. Throws SceneError, leaving s unchanged, for an unknown preset (the message names
+// the allowed ones) or when a wall lacks a parameter the preset needs (the message names it).
+void set_wall_model(Scene& s, const std::string& preset);
 
 }  // namespace spoutflow

@@ -59,6 +59,37 @@ InjectionRegion injection_region(const Scene& s) {
   return R;
 }
 
+bool all_walls_fixed(const Scene& s) {
+  for (const WallSpec& w : s.walls)
+    if (w.normal != NormalLaw::fixed || w.tangential != TangentialLaw::fixed || w.rough) return false;
+  return true;
+}
+
+WallModel<double> wall_model(const Scene& s, int wall) {
+  const WallSpec& w = s.walls[wall];
+  WallModel<double> m{};
+  m.normal = w.normal;
+  m.tangential = w.tangential;
+  m.e_n = w.e_n;
+  m.e_t = w.e_t;
+  for (std::size_t k = 0; k < w.en_coeffs.size() && k < std::size_t(max_poly); ++k) m.cn[k] = w.en_coeffs[k];
+  for (std::size_t k = 0; k < w.et_coeffs.size() && k < std::size_t(max_poly); ++k) m.ct[k] = w.et_coeffs[k];
+  m.yield_velocity = w.yield_velocity > 0.0
+                         ? w.yield_velocity
+                         : thornton_ning_yield_velocity(w.youngs_modulus, w.poisson_ratio, w.wall_youngs_modulus,
+                                                        w.wall_poisson_ratio, w.yield_pressure, s.density);
+  m.power_a = w.power_a > 0.0 ? w.power_a : w.e_n;
+  m.power_b = w.power_b;
+  m.friction = w.friction;
+  m.beta0 = w.tangential_restitution;
+  if (w.rough) {
+    m.roughness_sigma = w.roughness_ra > 0.0
+                            ? sommerfeld_huber_sigma(w.roughness_ra, w.roughness_rq, w.roughness_rsm, s.diameter)
+                            : w.roughness_angle * M_PI / 180.0;
+  }
+  return m;
+}
+
 double check_injection_region(const Scene& s) {
   const SpoutBed<double> bed(s.geometry);
   const InjectionRegion R = injection_region(s);
@@ -82,8 +113,10 @@ double check_injection_region(const Scene& s) {
 }
 
 std::uint64_t particle_bytes(const Scene& s) {
-  const std::uint64_t per = s.precision == Precision::float32 ? ParticleStore<float>::bytes_per_particle()
-                                                              : ParticleStore<double>::bytes_per_particle();
+  bool spin = false;
+  for (int w = 0; w < num_walls; ++w) spin = spin || s.walls[w].tangential == TangentialLaw::friction;
+  const std::uint64_t per = s.precision == Precision::float32 ? ParticleStore<float>::bytes_per_particle(spin)
+                                                              : ParticleStore<double>::bytes_per_particle(spin);
   return per * std::uint64_t(s.count);
 }
 

@@ -41,7 +41,36 @@ PushParams<Real> push_params(const Scene& s) {
   p.particle_density = Real(s.density);
   p.fluid = {Real(s.gas_density), Real(s.gas_viscosity)};
   p.contact_tol = default_contact_tol<Real>();
+  p.seed = s.seed;
   return p;
+}
+
+// True when every wall uses fixed e_n, e_t without roughness: the run takes the FixedRestitution path.
+bool all_walls_fixed(const Scene& s);
+
+// The impact model of each wall, with derived parameters (Thornton-Ning yield velocity from the
+// materials, Sommerfeld-Huber tilt from the roughness) worked out here, once.
+WallModel<double> wall_model(const Scene& s, int wall);
+
+template <class Real>
+WallModelSet<Real> wall_model_set(const Scene& s) {
+  WallModelSet<Real> set{};
+  for (int w = 0; w < num_walls; ++w) {
+    const WallModel<double> m = wall_model(s, w);
+    WallModel<Real>& o = set.wall[w];
+    o.normal = m.normal;
+    o.tangential = m.tangential;
+    o.e_n = Real(m.e_n);
+    o.e_t = Real(m.e_t);
+    for (int k = 0; k < max_poly; ++k) { o.cn[k] = Real(m.cn[k]); o.ct[k] = Real(m.ct[k]); }
+    o.yield_velocity = Real(m.yield_velocity);
+    o.power_a = Real(m.power_a);
+    o.power_b = Real(m.power_b);
+    o.friction = Real(m.friction);
+    o.beta0 = Real(m.beta0);
+    o.roughness_sigma = Real(m.roughness_sigma);
+  }
+  return set;
 }
 
 // Fraction of a pilot sample of the injection region with room for a particle (host-side,

@@ -1,9 +1,11 @@
 // simulation.cpp: the time loop of a run, instantiated once per physics combination the scene
-// can pick (precision x drag law x integrator); the choice is made here and nowhere in a kernel.
+// can pick (precision x drag law x integrator x wall type); the choice is made here, once per
+// run, and nowhere in a kernel.
 #include "simulation.hpp"
 
 #include <cmath>
 
+#include "impact_statistics.hpp"
 #include "progress.hpp"
 #include "scene_setup.hpp"
 #include "wall_clearance.hpp"
@@ -18,23 +20,27 @@ namespace spoutflow {
 namespace {
 
 using Exec = Kokkos::DefaultExecutionSpace;
+using Mem = Exec::memory_space;
 
-template <class Real, class Drag, class Integrator>
-RunResult run_with(const Scene& s, const RunOptions& opts) {
+double fixed_mean(std::int64_t sum, std::int64_t n) { return n > 0 ? double(sum) * istat::unit / double(n) : 0.0; }
+
+template <class Real, class Drag, class Integrator, class Walls>
+RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, bool rotation) {
   compat::ScopedRegion region("spoutflow::run");
   const Exec exec;
   const SpoutBed<Real> bed(s.geometry);
   const SpoutGas<Real> gas(gas_params(s));
-  const auto walls = fixed_walls<Real>(s);
-  const PushParams<Real> prm = push_params<Real>(s);
+  PushParams<Real> prm = push_params<Real>(s);
 
-  ParticleStore<Real> p(std::size_t(s.count));
+  ParticleStore<Real> p(std::size_t(s.count), rotation);
   const std::int64_t unplaced = inject_particles(exec, p, bed, injection_region(s), s.seed);
   if (unplaced > 0) {
     throw SceneError(s.source + ": injection.region = \"" + to_string(s.region) + "\": " + std::to_string(unplaced) +
                      " of " + std::to_string(s.count) + " particles found no free spot in " +
                      std::to_string(injection_attempts) + " tries; the region is almost all wall: enlarge it");
   }
+  const ImpactRecorder<Mem> recorder("spoutflow::impact_statistics");
+  const ZoneHistogram<Mem> vz_hist("spoutflow::vz_histogram", num_zones, zstat::vz_bins);
 
   const std::int64_t nsteps = s.total_steps();
   const std::int64_t warm_steps = std::int64_t(std::ceil(s.warmup / s.dt - 1e-9));
@@ -48,10 +54,11 @@ RunResult run_with(const Scene& s, const RunOptions& opts) {
   Kokkos::fence();
   Kokkos::Timer timer;
   for (std::int64_t step = 1; step <= nsteps; ++step) {
-    const PushTally t = push_particles(exec, p, bed, gas, Drag{}, Integrator{}, walls, prm);
+    prm.step = std::uint64_t(step);
+    const PushTally t = push_particles(exec, p, bed, gas, Drag{}, Integrator{}, walls, prm, recorder);
     for (int k = 0; k < tally::size; ++k) tot.v[k] += t.v[k];
     if (step > warm_steps && (step - warm_steps) % every == 0) {
-      const ZoneSample z = sample_zones(exec, p, bed);
+      const ZoneSample z = sample_zones(exec, p, bed, vz_hist);
       for (int k = 0; k < num_zones; ++k) {
         zcount[k] += z.v[zstat::count + k];
         zsum[k] += z.v[zstat::vz_sum + k];
@@ -74,13 +81,18 @@ RunResult run_with(const Scene& s, const RunOptions& opts) {
   res.integrator = Integrator::name;
   res.drag = Drag::name;
   res.gas = to_string(s.gas);
+  res.walls = Walls::can_spin ? "models" : "fixed";
+  res.rotation = rotation;
   res.particles = s.count;
   res.steps = nsteps;
   res.dt = s.dt;
   res.simulated_time = double(nsteps) * s.dt;
   res.particle_steps_per_second = res.wall_seconds > 0 ? double(nsteps) * double(s.count) / res.wall_seconds : 0.0;
-  res.bytes_per_particle = ParticleStore<Real>::bytes_per_particle();
+  res.bytes_per_particle = ParticleStore<Real>::bytes_per_particle(rotation);
   res.warmup = double(warm_steps) * s.dt;
+
+  const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vz_hist);
+  const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), recorder.data);
   for (int k = 0; k < num_zones; ++k) {
     ZoneResult& z = res.zones[k];
     z.samples = std::int64_t(zcount[k]);
@@ -89,17 +101,27 @@ RunResult run_with(const Scene& s, const RunOptions& opts) {
       z.mean_vz = double(zsum[k]) * zstat::vz_unit / n;
       const double m2 = double(zsum2[k]) * zstat::vz2_unit / n;
       z.std_vz = std::sqrt(std::max(0.0, m2 - z.mean_vz * z.mean_vz));
+      z.median_vz = histogram_median(&hist(k, 0), zstat::vz_bins, -zstat::vz_range - zstat::vz_bin, zstat::vz_bin);
     }
     z.fraction = total_active_samples > 0 ? double(zcount[k]) / double(total_active_samples) : 0.0;
+    const int row = num_walls + k;
+    z.impacts = imp(row, istat::count);
+    z.mean_e_n = fixed_mean(imp(row, istat::en_sum), z.impacts);
+    z.mean_e_t = fixed_mean(imp(row, istat::et_sum), z.impacts);
   }
   for (int w = 0; w < num_walls; ++w) {
-    WallResult& wr = res.walls[w];
-    wr.impacts = tot.v[tally::impacts + w];
-    wr.mean_impact_speed = wr.impacts > 0 ? double(tot.v[tally::speed_sum + w]) * tally::speed_unit / double(wr.impacts) : 0.0;
+    WallResult& wr = res.walls_by_id[w];
+    wr.model = s.walls[w].model;
+    wr.impacts = imp(w, istat::count);
+    wr.mean_impact_speed = fixed_mean(imp(w, istat::vn_sum), wr.impacts);
+    wr.mean_angle_deg = fixed_mean(imp(w, istat::theta_sum), wr.impacts) * 180.0 / M_PI;
+    wr.mean_e_n = fixed_mean(imp(w, istat::en_sum), wr.impacts);
+    wr.mean_e_t = fixed_mean(imp(w, istat::et_sum), wr.impacts);
     wr.impact_rate = double(wr.impacts) / (double(s.count) * res.simulated_time);
-    wr.e_n = s.walls[w].e_n;
-    wr.e_t = s.walls[w].e_t;
+    for (int b = 0; b < istat::angle_bins; ++b) wr.angle_hist.push_back(imp(w, istat::angle_hist + b));
+    for (int b = 0; b < istat::speed_bins; ++b) wr.speed_hist.push_back(imp(w, istat::speed_hist + b));
   }
+  res.impacts = tot.v[tally::impacts];
   res.errors = tot.v[tally::errors];
   res.truncated_steps = tot.v[tally::truncated];
   res.resting_contacts = tot.v[tally::resting];
@@ -108,13 +130,21 @@ RunResult run_with(const Scene& s, const RunOptions& opts) {
   return res;
 }
 
+template <class Real, class Drag, class Integrator>
+RunResult pick_walls(const Scene& s, const RunOptions& o) {
+  // All walls on fixed coefficients: the cheap FixedRestitution path, no spin arrays at all.
+  if (all_walls_fixed(s)) return run_with<Real, Drag, Integrator>(s, o, fixed_walls<Real>(s), false);
+  const WallModelSet<Real> models = wall_model_set<Real>(s);
+  return run_with<Real, Drag, Integrator>(s, o, models, models.any_rotation());
+}
+
 template <class Real, class Drag>
 RunResult pick_integrator(const Scene& s, const RunOptions& o) {
   switch (s.integrator) {
-    case IntegratorKind::euler: return run_with<Real, Drag, IntegratorEuler>(s, o);
+    case IntegratorKind::euler: return pick_walls<Real, Drag, IntegratorEuler>(s, o);
     case IntegratorKind::exponential: break;
   }
-  return run_with<Real, Drag, IntegratorExponential>(s, o);
+  return pick_walls<Real, Drag, IntegratorExponential>(s, o);
 }
 
 template <class Real>

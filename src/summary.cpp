@@ -10,6 +10,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "impact_statistics.hpp"
 #include "spout_bed.hpp"
 
 namespace spoutflow {
@@ -44,6 +45,12 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
+std::string int_list(const std::vector<std::int64_t>& v) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < v.size(); ++k) out += (k ? ", " : "") + std::to_string(v[k]);
+  return out + "]";
+}
+
 }  // namespace
 
 std::string summary_json(const RunResult& r) {
@@ -55,6 +62,7 @@ std::string summary_json(const RunResult& r) {
   o << "  \"seed\": " << r.seed << ",\n";
   o << "  \"precision\": " << quoted(r.precision) << ",\n  \"integrator\": " << quoted(r.integrator)
     << ",\n  \"drag\": " << quoted(r.drag) << ",\n  \"gas\": " << quoted(r.gas) << ",\n";
+  o << "  \"wall_path\": " << quoted(r.walls) << ",\n  \"rotation\": " << (r.rotation ? "true" : "false") << ",\n";
   o << "  \"particles\": " << r.particles << ",\n  \"steps\": " << r.steps << ",\n";
   o << "  \"dt_s\": " << num(r.dt) << ",\n  \"simulated_time_s\": " << num(r.simulated_time) << ",\n";
   o << "  \"warmup_s\": " << num(r.warmup) << ",\n  \"statistics_samples\": " << r.samples << ",\n";
@@ -63,6 +71,7 @@ std::string summary_json(const RunResult& r) {
   o << "  \"bytes_per_particle\": " << r.bytes_per_particle << ",\n";
   o << "  \"fates\": {\"active\": " << r.active << ", \"error\": " << r.errors << "},\n";
   o << "  \"wall_violations\": " << r.wall_violations << ",\n";
+  o << "  \"impacts\": " << r.impacts << ",\n";
   o << "  \"truncated_particle_steps\": " << r.truncated_steps << ",\n";
   o << "  \"resting_contacts\": " << r.resting_contacts << ",\n";
   o << "  \"zones\": {\n";
@@ -70,17 +79,54 @@ std::string summary_json(const RunResult& r) {
     const ZoneResult& zr = r.zones[z];
     o << "    " << quoted(zone_name(z)) << ": {\"particle_samples\": " << zr.samples
       << ", \"fraction\": " << num(zr.fraction) << ", \"mean_vz_m_per_s\": " << num(zr.mean_vz)
-      << ", \"std_vz_m_per_s\": " << num(zr.std_vz) << "}" << (z + 1 < num_zones ? "," : "") << "\n";
+      << ", \"median_vz_m_per_s\": " << num(zr.median_vz) << ", \"std_vz_m_per_s\": " << num(zr.std_vz)
+      << ", \"impacts\": " << zr.impacts << ", \"mean_e_n\": " << num(zr.mean_e_n) << ", \"mean_e_t\": " << num(zr.mean_e_t)
+      << "}" << (z + 1 < num_zones ? "," : "") << "\n";
   }
-  o << "  },\n  \"walls\": {\n";
+  o << "  },\n  \"impact_histograms\": {\"angle_bin_deg\": " << num(istat::angle_bin_deg)
+    << ", \"speed_bin_m_per_s\": " << num(istat::speed_bin) << ", \"last_speed_bin_open\": true},\n";
+  o << "  \"walls\": {\n";
   for (int w = 0; w < num_walls; ++w) {
-    const WallResult& wr = r.walls[w];
-    o << "    " << quoted(wall_name(w)) << ": {\"model\": \"fixed\", \"e_n\": " << num(wr.e_n) << ", \"e_t\": " << num(wr.e_t)
-      << ", \"impacts\": " << wr.impacts << ", \"impacts_per_particle_per_s\": " << num(wr.impact_rate)
-      << ", \"mean_impact_normal_speed_m_per_s\": " << num(wr.mean_impact_speed) << "}"
-      << (w + 1 < num_walls ? "," : "") << "\n";
+    const WallResult& wr = r.walls_by_id[w];
+    o << "    " << quoted(wall_name(w)) << ": {\"model\": " << quoted(wr.model) << ", \"impacts\": " << wr.impacts
+      << ", \"impacts_per_particle_per_s\": " << num(wr.impact_rate)
+      << ", \"mean_impact_normal_speed_m_per_s\": " << num(wr.mean_impact_speed)
+      << ", \"mean_impact_angle_deg\": " << num(wr.mean_angle_deg) << ", \"mean_e_n\": " << num(wr.mean_e_n)
+      << ", \"mean_e_t\": " << num(wr.mean_e_t) << ",\n      \"angle_histogram\": " << int_list(wr.angle_hist)
+      << ",\n      \"speed_histogram\": " << int_list(wr.speed_hist) << "}" << (w + 1 < num_walls ? "," : "") << "\n";
   }
   o << "  }\n}\n";
+  return o.str();
+}
+
+std::string impacts_csv(const RunResult& r) {
+  std::ostringstream o;
+  o << "wall,model,impacts,impacts_per_particle_per_s,mean_impact_normal_speed_m_per_s,mean_impact_angle_deg,mean_e_n,mean_e_t";
+  for (int b = 0; b < istat::angle_bins; ++b)
+    o << ",angle_" << num(b * istat::angle_bin_deg) << "_" << num((b + 1) * istat::angle_bin_deg) << "_deg";
+  for (int b = 0; b < istat::speed_bins; ++b)
+    o << ",speed_" << num(b * istat::speed_bin) << "_" << (b + 1 < istat::speed_bins ? num((b + 1) * istat::speed_bin) : "inf")
+      << "_m_per_s";
+  o << "\n";
+  for (int w = 0; w < num_walls; ++w) {
+    const WallResult& wr = r.walls_by_id[w];
+    o << wall_name(w) << "," << wr.model << "," << wr.impacts << "," << num(wr.impact_rate) << "," << num(wr.mean_impact_speed)
+      << "," << num(wr.mean_angle_deg) << "," << num(wr.mean_e_n) << "," << num(wr.mean_e_t);
+    for (auto c : wr.angle_hist) o << "," << c;
+    for (auto c : wr.speed_hist) o << "," << c;
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string zones_csv(const RunResult& r) {
+  std::ostringstream o;
+  o << "zone,particle_samples,fraction,mean_vz_m_per_s,median_vz_m_per_s,std_vz_m_per_s,impacts,mean_e_n,mean_e_t\n";
+  for (int z = 0; z < num_zones; ++z) {
+    const ZoneResult& zr = r.zones[z];
+    o << zone_name(z) << "," << zr.samples << "," << num(zr.fraction) << "," << num(zr.mean_vz) << "," << num(zr.median_vz)
+      << "," << num(zr.std_vz) << "," << zr.impacts << "," << num(zr.mean_e_n) << "," << num(zr.mean_e_t) << "\n";
+  }
   return o.str();
 }
 
@@ -90,34 +136,81 @@ void print_summary(const RunResult& r, std::ostream& os) {
                 r.version.c_str(), r.scene.c_str(), (long long)r.particles, (long long)r.steps, r.dt, r.simulated_time,
                 r.precision.c_str(), r.integrator.c_str());
   os << line;
-  std::snprintf(line, sizeof line, "backend %s x %d   %.3g particle-steps/s   %.2f s wall   %llu B/particle\n\n",
+  std::snprintf(line, sizeof line, "backend %s x %d   %.3g particle-steps/s   %.2f s wall   %llu B/particle%s\n\n",
                 r.backend.c_str(), r.threads, r.particle_steps_per_second, r.wall_seconds,
-                (unsigned long long)r.bytes_per_particle);
+                (unsigned long long)r.bytes_per_particle, r.rotation ? "   (spin tracked)" : "");
   os << line;
   std::snprintf(line, sizeof line, "vertical particle velocity (after %.3g s warm-up, %lld samples)\n", r.warmup,
                 (long long)r.samples);
   os << line;
-  std::snprintf(line, sizeof line, "  %-12s %10s %14s %12s\n", "zone", "share", "mean v_z m/s", "std m/s");
+  std::snprintf(line, sizeof line, "  %-12s %8s %10s %10s %9s %10s %7s %7s\n", "zone", "share", "mean v_z", "median", "std",
+                "impacts", "e_n", "e_t");
   os << line;
   for (int z = 0; z < num_zones; ++z) {
     const ZoneResult& zr = r.zones[z];
-    std::snprintf(line, sizeof line, "  %-12s %9.1f%% %+14.4f %12.4f\n", zone_name(z), 100.0 * zr.fraction, zr.mean_vz,
-                  zr.std_vz);
+    std::snprintf(line, sizeof line, "  %-12s %7.1f%% %+10.4f %+10.4f %9.4f %10lld %7.3f %7.3f\n", zone_name(z),
+                  100.0 * zr.fraction, zr.mean_vz, zr.median_vz, zr.std_vz, (long long)zr.impacts, zr.mean_e_n, zr.mean_e_t);
     os << line;
   }
-  os << "\nwall impacts\n";
-  std::snprintf(line, sizeof line, "  %-12s %5s %5s %12s %16s %14s\n", "wall", "e_n", "e_t", "impacts", "per particle/s",
-                "mean |v_n| m/s");
+  os << "  (velocities in m/s; e_n, e_t: mean coefficients applied at the impacts in the zone)\n\nwall impacts\n";
+  std::snprintf(line, sizeof line, "  %-12s %-17s %11s %10s %10s %9s %7s %7s\n", "wall", "model", "impacts", "per p per s",
+                "|v_n| m/s", "angle deg", "e_n", "e_t");
   os << line;
   for (int w = 0; w < num_walls; ++w) {
-    const WallResult& wr = r.walls[w];
-    std::snprintf(line, sizeof line, "  %-12s %5.2f %5.2f %12lld %16.4g %14.4f\n", wall_name(w), wr.e_n, wr.e_t,
-                  (long long)wr.impacts, wr.impact_rate, wr.mean_impact_speed);
+    const WallResult& wr = r.walls_by_id[w];
+    std::snprintf(line, sizeof line, "  %-12s %-17s %11lld %10.4g %10.4f %9.2f %7.3f %7.3f\n", wall_name(w), wr.model.c_str(),
+                  (long long)wr.impacts, wr.impact_rate, wr.mean_impact_speed, wr.mean_angle_deg, wr.mean_e_n, wr.mean_e_t);
     os << line;
   }
   std::snprintf(line, sizeof line, "\nfates: %lld active, %lld error   particles inside walls: %lld   truncated particle-steps: %lld\n",
                 (long long)r.active, (long long)r.errors, (long long)r.wall_violations, (long long)r.truncated_steps);
   os << line;
+}
+
+namespace {
+// impacts per particle per second, over all walls
+double total_rate(const RunResult& r) {
+  std::int64_t n = 0;
+  for (const auto& w : r.walls_by_id) n += w.impacts;
+  return r.simulated_time > 0 ? double(n) / (double(r.particles) * r.simulated_time) : 0.0;
+}
+}  // namespace
+
+std::string compare_table(const std::vector<std::string>& models, const std::vector<RunResult>& results) {
+  std::ostringstream o;
+  char line[320];
+  std::snprintf(line, sizeof line, "\n%-17s | %-31s | %-31s | %11s | %11s\n", "", "draft tube", "annulus", "impacts", "");
+  o << line;
+  std::snprintf(line, sizeof line, "%-17s | %7s %7s %7s %7s | %7s %7s %7s %7s | %11s | %11s\n", "wall model", "mean", "median",
+                "e_n", "e_t", "mean", "median", "e_n", "e_t", "per p per s", "p-steps/s");
+  o << line << std::string(118, '-') << "\n";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const RunResult& r = results[k];
+    const ZoneResult& t = r.zones[zone_tube];
+    const ZoneResult& a = r.zones[zone_annulus];
+    std::snprintf(line, sizeof line, "%-17s | %+7.3f %+7.3f %7.3f %7.3f | %+7.3f %+7.3f %7.3f %7.3f | %11.4g | %11.3g\n",
+                  models[k].c_str(), t.mean_vz, t.median_vz, t.mean_e_n, t.mean_e_t, a.mean_vz, a.median_vz, a.mean_e_n,
+                  a.mean_e_t, total_rate(r), r.particle_steps_per_second);
+    o << line;
+  }
+  o << "(vertical particle velocity in m/s; e_n, e_t: mean coefficients applied at impacts in the zone)\n";
+  return o.str();
+}
+
+std::string compare_csv(const std::vector<std::string>& models, const std::vector<RunResult>& results) {
+  std::ostringstream o;
+  o << "wall_model,tube_mean_vz_m_per_s,tube_median_vz_m_per_s,tube_std_vz_m_per_s,tube_mean_e_n,tube_mean_e_t,"
+       "annulus_mean_vz_m_per_s,annulus_median_vz_m_per_s,annulus_std_vz_m_per_s,annulus_mean_e_n,annulus_mean_e_t,"
+       "impacts_per_particle_per_s,particle_steps_per_s\n";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const RunResult& r = results[k];
+    const ZoneResult& t = r.zones[zone_tube];
+    const ZoneResult& a = r.zones[zone_annulus];
+    o << models[k] << "," << num(t.mean_vz) << "," << num(t.median_vz) << "," << num(t.std_vz) << "," << num(t.mean_e_n) << ","
+      << num(t.mean_e_t) << "," << num(a.mean_vz) << "," << num(a.median_vz) << "," << num(a.std_vz) << "," << num(a.mean_e_n)
+      << "," << num(a.mean_e_t) << "," << num(total_rate(r)) << "," << num(r.particle_steps_per_second) << "\n";
+  }
+  return o.str();
 }
 
 void prepare_output_dir(const std::string& dir) {

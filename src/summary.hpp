@@ -2,7 +2,9 @@
 // the CLI prints.
 #pragma once
 #include <ostream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "simulation.hpp"
 
@@ -14,7 +16,13 @@ class IoError : public std::runtime_error {
 };
 
 std::string summary_json(const RunResult& r);
+std::string impacts_csv(const RunResult& r);   // one row per wall, units in the column names
+std::string zones_csv(const RunResult& r);     // one row per zone
 void print_summary(const RunResult& r, std::ostream& os);
+
+// `spoutflow compare`: one row per wall model.
+std::string compare_table(const std::vector<std::string>& models, const std::vector<RunResult>& results);
+std::string compare_csv(const std::vector<std::string>& models, const std::vector<RunResult>& results);
 
 // Creates `dir` (and parents) and proves it writable; throws IoError naming the folder.
 void prepare_output_dir(const std::string& dir);

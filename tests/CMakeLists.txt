@@ -2,7 +2,8 @@
 find_package(Catch2 REQUIRED)
 include(Catch)
 
-add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp)
+add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp test_impact_models.cpp
+               test_wall_models_push.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(spoutflow_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")

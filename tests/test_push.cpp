@@ -311,7 +311,7 @@ TEST_CASE("kinetic energy is conserved with e_n = e_t = 1, no gas and no gravity
   std::int64_t impacts = 0, violations = 0;
   for (int s = 0; s < 1200; ++s) {
     const PushTally t = push_particles(Exec(), p, bed, gas, DragNone{}, IntegratorExponential{}, walls, prm);
-    for (int w = 0; w < num_walls; ++w) impacts += t.v[tally::impacts + w];
+    impacts += t.v[tally::impacts];
     violations += count_wall_violations(Exec(), p, bed);
   }
   const auto o = read(p);

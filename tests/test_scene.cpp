@@ -1,15 +1,22 @@
 // test_scene.cpp: the scene loader: a full scene read back field by field, a catalogue of bad
 // scenes each rejected with FILE:LINE, key and the allowed range, validate_scene after an
-// override, and load_scene on files.
+// override, and load_scene on files; wall-model presets and their override rules,
+// set_wall_model, `extends` across files, and every scene file of the repository.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "scene.hpp"
+
+#ifndef SPOUTFLOW_SOURCE_DIR
+#define SPOUTFLOW_SOURCE_DIR "."
+#endif
 
 using namespace spoutflow;
 using Catch::Matchers::Contains;
@@ -33,6 +40,70 @@ std::string validation_error(const Scene& s) {
     return e.what();
   }
   return "";
+}
+
+std::string load_error(const std::string& path) {
+  try {
+    (void)load_scene(path);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A fresh directory under the system's temporary one, removed with everything in it at the end.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() / ("spoutflow-test-" + name)) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  // Writes `text` to NAME (which may contain directories) and returns its path.
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::filesystem::path p = path_ / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string path(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct Laws {
+  NormalLaw normal;
+  TangentialLaw tangential;
+  bool rough;
+};
+
+// What each preset stands for (the brief of scene.hpp's WallSpec).
+const std::map<std::string, Laws>& preset_laws() {
+  static const std::map<std::string, Laws> laws = {
+      {"fixed", {NormalLaw::fixed, TangentialLaw::fixed, false}},
+      {"grant-tabakoff", {NormalLaw::grant_tabakoff, TangentialLaw::grant_tabakoff, false}},
+      {"forder", {NormalLaw::forder, TangentialLaw::forder, false}},
+      {"polynomial", {NormalLaw::polynomial, TangentialLaw::polynomial, false}},
+      {"thornton-ning", {NormalLaw::thornton_ning, TangentialLaw::fixed, false}},
+      {"power-law", {NormalLaw::power_law, TangentialLaw::fixed, false}},
+      {"hard-sphere", {NormalLaw::fixed, TangentialLaw::friction, false}},
+      {"sommerfeld-huber", {NormalLaw::fixed, TangentialLaw::friction, true}},
+  };
+  return laws;
+}
+
+void check_laws(const WallSpec& w, const Laws& l) {
+  CHECK(w.normal == l.normal);
+  CHECK(w.tangential == l.tangential);
+  CHECK(w.rough == l.rough);
 }
 
 }  // namespace
@@ -410,4 +481,552 @@ TEST_CASE("load_scene reads a file and names it in messages", "[scene]") {
   REQUIRE_THROWS_WITH(load_scene(bad), bad + ":4:1: run.dt = -1: must be >= 1e-09 and <= 1 (s)");
   std::remove(good.c_str());
   std::remove(bad.c_str());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Wall impact models
+
+TEST_CASE("every wall key is read back, from [walls.default] and from a named wall", "[scene][walls]") {
+  const char* text = R"(
+[walls.default]
+model = "thornton-ning"
+e_n = 0.8
+e_t = 0.85
+en_coeffs = [0.99, -0.5, 0.1]
+et_coeffs = [1, -0.7, 0.2, -0.01, 0.001, 1e-4]
+yield_velocity = 0.4
+youngs_modulus = 6.5e10
+poisson_ratio = 0.22
+wall_youngs_modulus = 1.9e11
+wall_poisson_ratio = 0.29
+yield_pressure = 8e8
+power_a = 0.75
+power_b = 0.3
+friction = 0.4
+tangential_restitution = -0.2
+roughness_angle = 3.5
+roughness_ra = 2.5e-5
+roughness_rq = 1e-6
+roughness_rsm = 1e-5
+
+[walls.top]
+normal = "polynomial"
+tangential = "polynomial"
+roughness = "sommerfeld-huber"
+e_n = 0.6
+e_t = 0.65
+en_coeffs = [0.9]
+et_coeffs = [0.95, -0.1]
+yield_velocity = 2
+youngs_modulus = 1e9
+poisson_ratio = 0.4
+wall_youngs_modulus = 1e10
+wall_poisson_ratio = 0.45
+yield_pressure = 2e9
+power_a = 1.5
+power_b = 0
+friction = 0
+tangential_restitution = 1
+roughness_angle = 45
+roughness_ra = 0
+roughness_rq = 0
+roughness_rsm = 0.01
+)";
+  const Scene s = parse_scene(text, "walls.toml");
+  for (int w = 0; w < num_walls; ++w) {
+    if (w == wall_top) continue;
+    INFO("wall " << wall_name(w));
+    const WallSpec& m = s.walls[w];
+    CHECK(m.model == "thornton-ning");
+    check_laws(m, {NormalLaw::thornton_ning, TangentialLaw::fixed, false});
+    CHECK(m.e_n == Approx(0.8));
+    CHECK(m.e_t == Approx(0.85));
+    CHECK(m.en_coeffs == std::vector<double>{0.99, -0.5, 0.1});
+    CHECK(m.et_coeffs == std::vector<double>{1, -0.7, 0.2, -0.01, 0.001, 1e-4});
+    CHECK(m.yield_velocity == Approx(0.4));
+    CHECK(m.youngs_modulus == Approx(6.5e10));
+    CHECK(m.poisson_ratio == Approx(0.22));
+    CHECK(m.wall_youngs_modulus == Approx(1.9e11));
+    CHECK(m.wall_poisson_ratio == Approx(0.29));
+    CHECK(m.yield_pressure == Approx(8e8));
+    CHECK(m.power_a == Approx(0.75));
+    CHECK(m.power_b == Approx(0.3));
+    CHECK(m.friction == Approx(0.4));
+    CHECK(m.tangential_restitution == Approx(-0.2));
+    CHECK(m.roughness_angle == Approx(3.5));
+    CHECK(m.roughness_ra == Approx(2.5e-5));
+    CHECK(m.roughness_rq == Approx(1e-6));
+    CHECK(m.roughness_rsm == Approx(1e-5));
+  }
+  const WallSpec& t = s.walls[wall_top];
+  CHECK(t.model == "thornton-ning");  // the preset named for it (by default), its laws its own
+  check_laws(t, {NormalLaw::polynomial, TangentialLaw::polynomial, true});
+  CHECK(t.e_n == Approx(0.6));
+  CHECK(t.e_t == Approx(0.65));
+  CHECK(t.en_coeffs == std::vector<double>{0.9});
+  CHECK(t.et_coeffs == std::vector<double>{0.95, -0.1});
+  CHECK(t.yield_velocity == Approx(2.0));
+  CHECK(t.youngs_modulus == Approx(1e9));
+  CHECK(t.poisson_ratio == Approx(0.4));
+  CHECK(t.wall_youngs_modulus == Approx(1e10));
+  CHECK(t.wall_poisson_ratio == Approx(0.45));
+  CHECK(t.yield_pressure == Approx(2e9));
+  CHECK(t.power_a == Approx(1.5));
+  CHECK(t.power_b == 0.0);
+  CHECK(t.friction == 0.0);
+  CHECK(t.tangential_restitution == Approx(1.0));
+  CHECK(t.roughness_angle == Approx(45.0));
+  CHECK(t.roughness_ra == 0.0);
+  CHECK(t.roughness_rq == 0.0);
+  CHECK(t.roughness_rsm == Approx(0.01));
+  CHECK_NOTHROW(validate_scene(s));
+}
+
+TEST_CASE("an empty scene keeps the wall defaults of scene.hpp", "[scene][walls]") {
+  const Scene s = parse_scene("", "empty.toml");
+  const WallSpec d;
+  for (const WallSpec& w : s.walls) {
+    CHECK(w.model == "fixed");
+    check_laws(w, {NormalLaw::fixed, TangentialLaw::fixed, false});
+    CHECK(w.en_coeffs.empty());
+    CHECK(w.et_coeffs.empty());
+    CHECK(w.yield_velocity == -1.0);  // "derive from the materials"
+    CHECK(w.power_a == -1.0);         // "a = e_n"
+    CHECK(w.yield_pressure == d.yield_pressure);
+    CHECK(w.friction == d.friction);
+  }
+}
+
+TEST_CASE("wall laws and presets have their TOML spellings", "[scene][walls]") {
+  CHECK(std::string(to_string(NormalLaw::fixed)) == "fixed");
+  CHECK(std::string(to_string(NormalLaw::grant_tabakoff)) == "grant-tabakoff");
+  CHECK(std::string(to_string(NormalLaw::forder)) == "forder");
+  CHECK(std::string(to_string(NormalLaw::polynomial)) == "polynomial");
+  CHECK(std::string(to_string(NormalLaw::thornton_ning)) == "thornton-ning");
+  CHECK(std::string(to_string(NormalLaw::power_law)) == "power-law");
+  CHECK(std::string(to_string(TangentialLaw::fixed)) == "fixed");
+  CHECK(std::string(to_string(TangentialLaw::grant_tabakoff)) == "grant-tabakoff");
+  CHECK(std::string(to_string(TangentialLaw::forder)) == "forder");
+  CHECK(std::string(to_string(TangentialLaw::polynomial)) == "polynomial");
+  CHECK(std::string(to_string(TangentialLaw::friction)) == "friction");
+  CHECK(wall_model_presets() == std::vector<std::string>{"fixed", "grant-tabakoff", "forder", "polynomial",
+                                                         "thornton-ning", "power-law", "hard-sphere",
+                                                         "sommerfeld-huber"});
+
+  // The loader accepts those spellings for the laws.
+  const Scene s = parse_scene("[walls.vessel]\nnormal = \"power-law\"\ntangential = \"friction\"\n", "x.toml");
+  CHECK(s.walls[wall_vessel].normal == NormalLaw::power_law);
+  CHECK(s.walls[wall_vessel].tangential == TangentialLaw::friction);
+}
+
+TEST_CASE("each preset sets the laws and the roughness", "[scene][walls]") {
+  REQUIRE(preset_laws().size() == wall_model_presets().size());
+  for (const std::string& preset : wall_model_presets()) {
+    INFO("preset " << preset);
+    // What the presets that need them require; harmless for the others.
+    const std::string text = "[walls.default]\nmodel = \"" + preset +
+                             "\"\nen_coeffs = [0.9]\net_coeffs = [1.0]\nroughness_angle = 5\n";
+    const Scene s = parse_scene(text, "preset.toml");
+    for (const WallSpec& w : s.walls) {
+      CHECK(w.model == preset);
+      check_laws(w, preset_laws().at(preset));
+    }
+  }
+}
+
+TEST_CASE("presets and explicit laws override each other by table, never by file order", "[scene][walls]") {
+  SECTION("a named wall's model replaces the default's model, laws and roughness") {
+    const Scene s = parse_scene(
+        "[walls.default]\nmodel = \"sommerfeld-huber\"\nnormal = \"forder\"\nroughness_angle = 5\n"
+        "[walls.tube_inner]\nmodel = \"power-law\"\n",
+        "x.toml");
+    check_laws(s.walls[wall_tube_inner], {NormalLaw::power_law, TangentialLaw::fixed, false});
+    CHECK(s.walls[wall_tube_inner].model == "power-law");
+    check_laws(s.walls[wall_vessel], {NormalLaw::forder, TangentialLaw::friction, true});
+    CHECK(s.walls[wall_vessel].model == "sommerfeld-huber");
+  }
+  SECTION("an explicit law of the default's table reaches a named wall without a model of its own") {
+    const Scene s = parse_scene("[walls.top]\ne_n = 0.5\n[walls.default]\nmodel = \"hard-sphere\"\nnormal = "
+                                "\"thornton-ning\"\n",
+                                "x.toml");
+    check_laws(s.walls[wall_top], {NormalLaw::thornton_ning, TangentialLaw::friction, false});
+    CHECK(s.walls[wall_top].e_n == Approx(0.5));
+  }
+  SECTION("a named wall's explicit law overrides its own preset and the default's") {
+    const Scene s = parse_scene(
+        "[walls.default]\nmodel = \"forder\"\n"
+        "[walls.distributor]\ntangential = \"fixed\"\nmodel = \"grant-tabakoff\"\nroughness = \"sommerfeld-huber\"\n"
+        "roughness_angle = 2\n"
+        "[walls.top]\nnormal = \"fixed\"\n",
+        "x.toml");
+    check_laws(s.walls[wall_distributor], {NormalLaw::grant_tabakoff, TangentialLaw::fixed, true});
+    check_laws(s.walls[wall_top], {NormalLaw::fixed, TangentialLaw::forder, false});
+    check_laws(s.walls[wall_vessel], {NormalLaw::forder, TangentialLaw::forder, false});
+  }
+  SECTION("roughness = \"none\" takes the tilt off a sommerfeld-huber preset") {
+    const Scene s = parse_scene("[walls.default]\nroughness = \"none\"\nmodel = \"sommerfeld-huber\"\n", "x.toml");
+    for (const WallSpec& w : s.walls) check_laws(w, {NormalLaw::fixed, TangentialLaw::friction, false});
+  }
+  SECTION("the order of keys and tables does not matter") {
+    const std::vector<std::string> orders = {
+        "[walls.default]\nmodel = \"forder\"\nnormal = \"power-law\"\n[walls.top]\nmodel = \"hard-sphere\"\n"
+        "tangential = \"grant-tabakoff\"\n",
+        "[walls.top]\ntangential = \"grant-tabakoff\"\nmodel = \"hard-sphere\"\n[walls.default]\nnormal = "
+        "\"power-law\"\nmodel = \"forder\"\n",
+        "walls.top.tangential = \"grant-tabakoff\"\nwalls.default.normal = \"power-law\"\n"
+        "walls.top.model = \"hard-sphere\"\nwalls.default.model = \"forder\"\n",
+    };
+    for (const std::string& text : orders) {
+      INFO(text);
+      const Scene s = parse_scene(text, "x.toml");
+      check_laws(s.walls[wall_top], {NormalLaw::fixed, TangentialLaw::grant_tabakoff, false});
+      CHECK(s.walls[wall_top].model == "hard-sphere");
+      check_laws(s.walls[wall_vessel], {NormalLaw::power_law, TangentialLaw::forder, false});
+      CHECK(s.walls[wall_vessel].model == "forder");
+    }
+  }
+}
+
+TEST_CASE("bad wall models are rejected with file:line, key and what is allowed", "[scene][walls]") {
+  const std::vector<BadScene> catalogue = {
+      {"unknown preset, with a suggestion", "[walls.default]\nmodel = \"hardsphere\"\n",
+       {"bad.toml:2:1: walls.default.model = \"hardsphere\": must be one of \"fixed\", \"grant-tabakoff\", "
+        "\"forder\", \"polynomial\", \"thornton-ning\", \"power-law\", \"hard-sphere\", \"sommerfeld-huber\" "
+        "(did you mean \"hard-sphere\"?)"}},
+      {"unknown preset on a named wall", "[walls.vessel]\nmodel = \"thornton_ning\"\n",
+       {"bad.toml:2:1: walls.vessel.model = \"thornton_ning\": must be one of", "(did you mean \"thornton-ning\"?)"}},
+      {"unknown normal law", "[walls.top]\nnormal = \"friction\"\n",
+       {"bad.toml:2:1: walls.top.normal = \"friction\": must be one of \"fixed\", \"grant-tabakoff\", \"forder\", "
+        "\"polynomial\", \"thornton-ning\", \"power-law\""}},
+      {"unknown tangential law", "[walls.top]\ntangential = \"frictoin\"\n",
+       {"bad.toml:2:1: walls.top.tangential = \"frictoin\": must be one of", "(did you mean \"friction\"?)"}},
+      {"unknown roughness", "[walls.top]\nroughness = \"rough\"\n",
+       {"bad.toml:2:1: walls.top.roughness = \"rough\": must be one of \"none\", \"sommerfeld-huber\""}},
+      {"roughness as a boolean", "[walls.top]\nroughness = true\n",
+       {"bad.toml:2:1: walls.top.roughness = true: must be one of \"none\", \"sommerfeld-huber\""}},
+      {"polynomial preset without coefficients", "[walls.default]\nmodel = \"polynomial\"\n",
+       {"bad.toml:2:1: walls.default.model = \"polynomial\", walls.default.en_coeffs = []: "
+        "the polynomial normal law needs en_coeffs, 1 to 6 numbers"}},
+      {"polynomial tangential law without coefficients", "[walls.default]\nen_coeffs = [0.9]\n"
+       "[walls.top]\n\ntangential = \"polynomial\"\n",
+       {"bad.toml:5:1: walls.top.tangential = \"polynomial\", walls.top.et_coeffs = []: "
+        "the polynomial tangential law needs et_coeffs"}},
+      {"polynomial with the coefficients on another wall only",
+       "[walls.default]\nmodel = \"polynomial\"\net_coeffs = [1]\n[walls.vessel]\nen_coeffs = [0.9]\n",
+       {"bad.toml:2:1: walls.default.model = \"polynomial\", walls.default.en_coeffs = []: "
+        "the polynomial normal law needs en_coeffs"}},
+      {"coefficient array of 7", "[walls.default]\nen_coeffs = [1, 2, 3, 4, 5, 6, 7]\n",
+       {"bad.toml:2:1: walls.default.en_coeffs = [1, 2, 3, 4, 5, 6, 7]: must be an array of 1 to 6 numbers"}},
+      {"empty coefficient array", "[walls.top]\net_coeffs = []\n",
+       {"bad.toml:2:1: walls.top.et_coeffs = []: must be an array of 1 to 6 numbers"}},
+      {"coefficient array with a string", "[walls.top]\nen_coeffs = [1, \"x\"]\n",
+       {"bad.toml:2:1: walls.top.en_coeffs = [1, \"x\"]: must be an array of 1 to 6 numbers"}},
+      {"coefficients not an array", "[walls.top]\nen_coeffs = 0.9\n",
+       {"bad.toml:2:1: walls.top.en_coeffs = 0.9: must be an array of 1 to 6 numbers"}},
+      {"coefficient nan", "[walls.top]\nen_coeffs = [nan]\n",
+       {"bad.toml:2:1: walls.top.en_coeffs = [nan]: each element must be a finite number"}},
+      {"rough without roughness", "[walls.default]\nmodel = \"sommerfeld-huber\"\n",
+       {"bad.toml:2:1: walls.default.model = \"sommerfeld-huber\", walls.default.roughness_angle = 0, "
+        "walls.default.roughness_ra = 0, walls.default.roughness_rq = 0, walls.default.roughness_rsm = 0: "
+        "a rough wall needs roughness_angle > 0, or roughness_ra, roughness_rq and roughness_rsm all > 0"}},
+      {"rough profile without its spacing", "[walls.top]\nroughness = \"sommerfeld-huber\"\nroughness_angle = 5\n"
+       "roughness_ra = 1e-5\nroughness_rq = 1e-6\n",
+       {"bad.toml:2:1: walls.top.roughness = \"sommerfeld-huber\", walls.top.roughness_angle = 5, "
+        "walls.top.roughness_ra = 1e-05, walls.top.roughness_rq = 1e-06, walls.top.roughness_rsm = 0",
+        "a rough wall needs"}},
+      {"beta0 = 2", "[walls.default]\ntangential_restitution = 2\n",
+       {"bad.toml:2:1: walls.default.tangential_restitution = 2: must be >= -1 and <= 1"}},
+      {"friction = -1", "[walls.vessel]\nfriction = -1\n",
+       {"bad.toml:2:1: walls.vessel.friction = -1: must be >= 0 and <= 2"}},
+      {"yield velocity -1 in a file", "[walls.top]\nyield_velocity = -1\n",
+       {"bad.toml:2:1: walls.top.yield_velocity = -1: must be > 0 and <= 100 (m/s)"}},
+      {"yield velocity too high", "[walls.top]\nyield_velocity = 150\n",
+       {"bad.toml:2:1: walls.top.yield_velocity = 150: must be > 0 and <= 100 (m/s)"}},
+      {"Young's modulus too low", "[walls.default]\nyoungs_modulus = 1e5\n",
+       {"bad.toml:2:1: walls.default.youngs_modulus = 100000: must be >= 1e+06 and <= 1e+13 (Pa)"}},
+      {"wall Young's modulus too high", "[walls.default]\nwall_youngs_modulus = 1e14\n",
+       {"bad.toml:2:1: walls.default.wall_youngs_modulus = 1e+14: must be >= 1e+06 and <= 1e+13 (Pa)"}},
+      {"Poisson ratio above 0.5", "[walls.default]\npoisson_ratio = 0.6\n",
+       {"bad.toml:2:1: walls.default.poisson_ratio = 0.6: must be >= 0 and <= 0.5"}},
+      {"wall Poisson ratio negative", "[walls.top]\nwall_poisson_ratio = -0.1\n",
+       {"bad.toml:2:1: walls.top.wall_poisson_ratio = -0.1: must be >= 0 and <= 0.5"}},
+      {"yield pressure too low", "[walls.top]\nyield_pressure = 1e4\n",
+       {"bad.toml:2:1: walls.top.yield_pressure = 10000: must be >= 100000 and <= 1e+11 (Pa)"}},
+      {"power_a = 0", "[walls.top]\npower_a = 0\n", {"bad.toml:2:1: walls.top.power_a = 0: must be > 0 and <= 10"}},
+      {"power_b too high", "[walls.top]\npower_b = 3\n", {"bad.toml:2:1: walls.top.power_b = 3: must be >= 0 and <= 2"}},
+      {"roughness angle too steep", "[walls.top]\nroughness_angle = 50\n",
+       {"bad.toml:2:1: walls.top.roughness_angle = 50: must be >= 0 and <= 45 (deg)"}},
+      {"roughness in micrometres by mistake", "[walls.top]\nroughness_ra = 25\n",
+       {"bad.toml:2:1: walls.top.roughness_ra = 25: must be >= 0 and <= 0.01 (m)"}},
+      {"negative roughness spacing", "[walls.top]\nroughness_rsm = -1e-5\n",
+       {"bad.toml:2:1: walls.top.roughness_rsm = -1e-05: must be >= 0 and <= 0.01 (m)"}},
+      {"wall key typo", "[walls.default]\nfriciton = 0.3\n",
+       {"bad.toml:2:1: unknown key walls.default.friciton (did you mean \"friction\"?)"}},
+  };
+  for (const BadScene& c : catalogue) {
+    INFO("case: " << c.what << "\n" << c.toml);
+    const std::string message = rejection(c.toml);
+    INFO("message: " << message);
+    CHECK_FALSE(message.empty());
+    for (const std::string& fragment : c.expected) CHECK_THAT(message, Contains(fragment));
+  }
+}
+
+TEST_CASE("validate_scene re-checks the wall models", "[scene][walls]") {
+  Scene s = parse_scene("", "scenes/w.toml");
+  REQUIRE_NOTHROW(validate_scene(s));
+
+  s.walls[wall_top].yield_velocity = -1.0;  // "derive it" stays valid ...
+  CHECK_NOTHROW(validate_scene(s));
+  s.walls[wall_top].yield_velocity = -0.5;  // ... no other negative value does
+  CHECK(validation_error(s) == "scenes/w.toml: walls.top.yield_velocity = -0.5: must be > 0 and <= 100 (m/s)");
+  s.walls[wall_top].yield_velocity = 1.0;
+
+  s.walls[wall_vessel].power_a = -2.0;
+  CHECK(validation_error(s) == "scenes/w.toml: walls.vessel.power_a = -2: must be > 0 and <= 10");
+  s.walls[wall_vessel].power_a = -1.0;
+
+  s.walls[wall_vessel].en_coeffs.assign(7, 0.1);
+  CHECK(validation_error(s) ==
+        "scenes/w.toml: walls.vessel.en_coeffs = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]: must be an array of 1 to 6 numbers");
+  s.walls[wall_vessel].en_coeffs.clear();
+
+  s.walls[wall_tube_rims].model = "elastic";
+  CHECK_THAT(validation_error(s), Contains("scenes/w.toml: walls.tube_rims.model = \"elastic\": must be one of"));
+  s.walls[wall_tube_rims].model = "fixed";
+
+  s.walls[wall_tube_outer].normal = NormalLaw::polynomial;
+  CHECK(validation_error(s) == "scenes/w.toml: walls.tube_outer.normal = \"polynomial\", walls.tube_outer.en_coeffs "
+                               "= []: the polynomial normal law needs en_coeffs, 1 to 6 numbers c0.. of e_n(theta) = "
+                               "sum c_k theta^k (theta in rad from the wall)");
+  s.walls[wall_tube_outer].en_coeffs = {0.9, -0.1};
+  CHECK_NOTHROW(validate_scene(s));
+
+  s.walls[wall_top].rough = true;
+  CHECK_THAT(validation_error(s), Contains("scenes/w.toml: walls.top.roughness = \"sommerfeld-huber\", "
+                                           "walls.top.roughness_angle = 0"));
+  s.walls[wall_top].roughness_angle = 4.0;
+  CHECK_NOTHROW(validate_scene(s));
+}
+
+TEST_CASE("set_wall_model applies a preset to every wall and keeps the parameters", "[scene][walls]") {
+  Scene s = parse_scene("[walls.default]\ne_n = 0.8\nfriction = 0.25\n[walls.distributor]\nmodel = \"forder\"\n"
+                        "e_n = 0.7\n",
+                        "scenes/m.toml");
+  set_wall_model(s, "hard-sphere");
+  for (int w = 0; w < num_walls; ++w) {
+    INFO("wall " << wall_name(w));
+    CHECK(s.walls[w].model == "hard-sphere");
+    check_laws(s.walls[w], {NormalLaw::fixed, TangentialLaw::friction, false});
+    CHECK(s.walls[w].friction == Approx(0.25));
+    CHECK(s.walls[w].e_n == Approx(w == wall_distributor ? 0.7 : 0.8));
+  }
+  CHECK_NOTHROW(validate_scene(s));
+
+  SECTION("an unknown preset names the allowed ones, and leaves the scene alone") {
+    REQUIRE_THROWS_AS(set_wall_model(s, "hard_sphere"), SceneError);
+    REQUIRE_THROWS_WITH(set_wall_model(s, "hard_sphere"),
+                        "scenes/m.toml: wall model \"hard_sphere\": must be one of \"fixed\", \"grant-tabakoff\", "
+                        "\"forder\", \"polynomial\", \"thornton-ning\", \"power-law\", \"hard-sphere\", "
+                        "\"sommerfeld-huber\" (did you mean \"hard-sphere\"?)");
+    CHECK(s.walls[wall_vessel].model == "hard-sphere");
+  }
+  SECTION("a preset whose parameters are missing names them, and leaves the scene alone") {
+    REQUIRE_THROWS_WITH(set_wall_model(s, "polynomial"),
+                        Contains("scenes/m.toml: wall model \"polynomial\": walls.vessel.normal = \"polynomial\", "
+                                 "walls.vessel.en_coeffs = []: the polynomial normal law needs en_coeffs"));
+    REQUIRE_THROWS_WITH(set_wall_model(s, "sommerfeld-huber"),
+                        Contains("scenes/m.toml: wall model \"sommerfeld-huber\": walls.vessel.roughness = "
+                                 "\"sommerfeld-huber\", walls.vessel.roughness_angle = 0"));
+    for (const WallSpec& w : s.walls) {
+      CHECK(w.model == "hard-sphere");
+      check_laws(w, {NormalLaw::fixed, TangentialLaw::friction, false});
+    }
+  }
+  SECTION("with the parameters there, every preset applies") {
+    for (WallSpec& w : s.walls) {
+      w.en_coeffs = {0.9};
+      w.et_coeffs = {1.0};
+      w.roughness_angle = 5.0;
+    }
+    for (const std::string& preset : wall_model_presets()) {
+      INFO("preset " << preset);
+      REQUIRE_NOTHROW(set_wall_model(s, preset));
+      for (const WallSpec& w : s.walls) {
+        CHECK(w.model == preset);
+        check_laws(w, preset_laws().at(preset));
+      }
+      CHECK_NOTHROW(validate_scene(s));
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// extends
+
+TEST_CASE("extends: a variant overrides keys of its base and keeps the rest", "[scene][extends]") {
+  const TempDir dir("extends-merge");
+  dir.write("base.toml",
+            "[run]\nseed = 5\ndt = 2e-4\n[particles]\ncount = 50\n[walls.default]\ne_n = 0.8\ne_t = 0.7\n"
+            "[walls.top]\ne_n = 0.3\n[output]\ndir = \"base-out\"\n");
+  const std::string variant = dir.write(
+      "variant.toml", "# a variant\nextends = \"base.toml\"\n[run]\nseed = 6\n[walls.default]\nmodel = "
+                      "\"hard-sphere\"\ne_t = 0.6\n[output]\ndir = \"variant-out\"\n");
+  const Scene s = load_scene(variant);
+  CHECK(s.source == variant);
+  CHECK(s.seed == 6u);              // replaced
+  CHECK(s.dt == Approx(2e-4));      // kept, same table
+  CHECK(s.count == 50);             // kept, other table
+  CHECK(s.output_dir == "variant-out");
+  CHECK(s.walls[wall_vessel].e_n == Approx(0.8));  // deep merge of [walls.default]
+  CHECK(s.walls[wall_vessel].e_t == Approx(0.6));
+  CHECK(s.walls[wall_top].e_n == Approx(0.3));     // the base's named wall still overrides
+  check_laws(s.walls[wall_top], {NormalLaw::fixed, TangentialLaw::friction, false});
+
+  // parse_scene resolves extends against the directory of its source name.
+  const Scene p = parse_scene("extends = \"base.toml\"\n[particles]\ncount = 9\n", dir.path("text.toml"));
+  CHECK(p.count == 9);
+  CHECK(p.seed == 5u);
+}
+
+TEST_CASE("extends: nested bases, paths relative to the file that names them", "[scene][extends]") {
+  const TempDir dir("extends-nested");
+  dir.write("root.toml", "[run]\nseed = 1\nduration = 2\n[particles]\ncount = 10\n");
+  dir.write("models/mid.toml", "extends = \"../root.toml\"\n[run]\nseed = 2\n[particles]\ndiameter = 2e-3\n");
+  const std::string leaf = dir.write("models/deep/leaf.toml", "extends = \"../mid.toml\"\n[run]\nseed = 3\n");
+  const Scene s = load_scene(leaf);
+  CHECK(s.seed == 3u);
+  CHECK(s.diameter == Approx(2e-3));
+  CHECK(s.count == 10);
+  CHECK(s.duration == Approx(2.0));
+  CHECK(s.source == leaf);
+}
+
+TEST_CASE("extends: errors name the file and line where the key is", "[scene][extends]") {
+  const TempDir dir("extends-errors");
+  const std::string base = dir.write("base.toml", "# base\n[run]\nseed = 3\ndt = -1\n");
+  const std::string variant = dir.write("variant.toml", "extends = \"base.toml\"\n[run]\nseed = 4\n");
+  CHECK(load_error(variant) == base + ":4:1: run.dt = -1: must be >= 1e-09 and <= 1 (s)");
+
+  // The variant's value replaces the bad one, and then nothing is wrong.
+  const std::string fixed = dir.write("fixed.toml", "extends = \"base.toml\"\n[run]\ndt = 1e-4\n");
+  CHECK(load_error(fixed).empty());
+
+  // A bad key of the variant is reported in the variant.
+  const std::string bad_variant = dir.write("bad_variant.toml", "extends = \"fixed.toml\"\n\n[run]\ndt = 7\n");
+  CHECK(load_error(bad_variant) == bad_variant + ":4:1: run.dt = 7: must be >= 1e-09 and <= 1 (s)");
+
+  // A rule between keys of two files points at the first key, in its own file.
+  dir.write("long.toml", "[run]\n\nduration = 0.5\n");
+  const std::string warm = dir.write("warm.toml", "extends = \"long.toml\"\n[run]\nwarmup = 0.5\n");
+  CHECK(load_error(warm) == warm + ":3:1: run.warmup = 0.5, run.duration = 0.5: warmup must be < duration");
+  const std::string dur = dir.write("dur.toml", "extends = \"warm.toml\"\n[run]\nduration = 0.4\n");
+  CHECK(load_error(dur) == warm + ":3:1: run.warmup = 0.5, run.duration = 0.4: warmup must be < duration");
+
+  // Wall rules too: the preset in the base, the missing coefficients named there.
+  const std::string poly = dir.write("poly.toml", "[walls.default]\n\nmodel = \"polynomial\"\n");
+  const std::string uses = dir.write("uses_poly.toml", "extends = \"poly.toml\"\n[walls.top]\nen_coeffs = [1]\n");
+  CHECK_THAT(load_error(uses), Contains(poly + ":3:1: walls.default.model = \"polynomial\", "
+                                               "walls.default.en_coeffs = []: the polynomial normal law"));
+
+  // Unknown keys and syntax errors of a base are reported in the base.
+  const std::string typo = dir.write("typo.toml", "[particles]\ndiamter = 1e-3\n");
+  CHECK(load_error(dir.write("on_typo.toml", "extends = \"typo.toml\"\n")) ==
+        typo + ":2:1: unknown key particles.diamter (did you mean \"diameter\"?)");
+  const std::string syntax = dir.write("syntax.toml", "[run]\ndt = \n");
+  CHECK_THAT(load_error(dir.write("on_syntax.toml", "extends = \"syntax.toml\"\n")),
+             Contains(syntax + ":2:") && Contains("TOML syntax error"));
+}
+
+TEST_CASE("extends: missing bases, cycles, depth and bad values", "[scene][extends]") {
+  const TempDir dir("extends-bad");
+  const std::string missing = dir.write("missing.toml", "# no base\n\nextends = \"x.toml\"\n");
+  const std::string resolved = std::filesystem::absolute(dir.path("x.toml")).lexically_normal().string();
+  CHECK(load_error(missing) ==
+        missing + ":3:1: extends = \"x.toml\": cannot open scene file x.toml (resolved to " + resolved + ")");
+
+  const std::string a = dir.write("a.toml", "extends = \"b.toml\"\n");
+  const std::string b = dir.write("b.toml", "# b\n\nextends = \"a.toml\"\n[run]\nseed = 1\n");
+  CHECK(load_error(a) == b + ":3:1: extends = \"a.toml\": extends cycle: " + a + " -> " + b + " -> " + a);
+  const std::string self = dir.write("self.toml", "extends = \"./self.toml\"\n");
+  CHECK(load_error(self) == self + ":1:1: extends = \"./self.toml\": extends cycle: " + self + " -> " + self);
+
+  // A chain of 8 bases is fine, 9 is too deep.
+  dir.write("level0.toml", "[particles]\ncount = 8\n");
+  for (int i = 1; i <= 9; ++i)
+    dir.write("level" + std::to_string(i) + ".toml", "extends = \"level" + std::to_string(i - 1) + ".toml\"\n");
+  CHECK(load_scene(dir.path("level8.toml")).count == 8);
+  CHECK_THAT(load_error(dir.path("level9.toml")),
+             Contains(dir.path("level1.toml") + ":1:1: extends = \"level0.toml\": more than 8 levels of extends: " +
+                      dir.path("level9.toml") + " -> "));
+
+  CHECK_THAT(rejection("extends = 5\n"),
+             Contains("bad.toml:1:1: extends = 5: must be a non-empty string, the base scene file"));
+  CHECK_THAT(rejection("extends = \"\"\n"), Contains("bad.toml:1:1: extends = \"\": must be a non-empty string"));
+  CHECK_THAT(rejection("[run]\nextends = \"wurster.toml\"\n"), Contains("bad.toml:2:1: unknown key run.extends"));
+  CHECK_THAT(rejection("extend = \"wurster.toml\"\n"),
+             Contains("bad.toml:1:1: unknown key extend (did you mean \"extends\"?)"));
+  const std::string to_dir = dir.write("to_dir.toml", "extends = \".\"\n");
+  CHECK(load_error(to_dir) == to_dir + ":1:1: extends = \".\": cannot open scene file . (resolved to " +
+                                  std::filesystem::absolute(dir.path(".")).lexically_normal().string() +
+                                  ", a directory)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The repository's scenes
+
+TEST_CASE("every scene of the repository loads, and the variants have their laws", "[scene][files]") {
+  const std::filesystem::path scenes = std::filesystem::path(SPOUTFLOW_SOURCE_DIR) / "scenes";
+  REQUIRE(std::filesystem::is_directory(scenes));
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(scenes))
+    if (e.path().extension() == ".toml") files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  REQUIRE(std::find(files.begin(), files.end(), "wurster.toml") != files.end());
+  for (const std::string& f : files) {
+    INFO("scene " << f);
+    CHECK(load_error((scenes / f).string()) == "");
+  }
+
+  const Scene flagship = load_scene((scenes / "wurster.toml").string());
+  for (const WallSpec& w : flagship.walls) check_laws(w, preset_laws().at("fixed"));
+
+  const std::vector<std::string> variants = {"grant-tabakoff", "forder",      "thornton-ning",
+                                             "power-law",      "hard-sphere", "sommerfeld-huber"};
+  for (const std::string& preset : variants) {
+    INFO("variant " << preset);
+    const std::string file = "wurster_" + preset + ".toml";
+    REQUIRE(std::find(files.begin(), files.end(), file) != files.end());
+    const Scene s = load_scene((scenes / file).string());
+    CHECK(s.output_dir == "spoutflow-out/" + preset);
+    for (int w = 0; w < num_walls; ++w) {
+      INFO("wall " << wall_name(w));
+      CHECK(s.walls[w].model == preset);
+      check_laws(s.walls[w], preset_laws().at(preset));
+      CHECK(s.walls[w].e_n == flagship.walls[w].e_n);  // inherited, the distributor's 0.7 included
+      CHECK(s.walls[w].e_t == flagship.walls[w].e_t);
+    }
+    // Everything but the walls and the output is the flagship's.
+    CHECK(s.count == flagship.count);
+    CHECK(s.dt == flagship.dt);
+    CHECK(s.spout_velocity == flagship.spout_velocity);
+    CHECK(s.geometry.tube_gap == flagship.geometry.tube_gap);
+  }
+
+  const Scene hs = load_scene((scenes / "wurster_hard-sphere.toml").string());
+  CHECK(hs.walls[wall_vessel].friction == Approx(0.3));
+  CHECK(hs.walls[wall_vessel].tangential_restitution == 0.0);
+  const Scene sh = load_scene((scenes / "wurster_sommerfeld-huber.toml").string());
+  CHECK(sh.walls[wall_tube_inner].friction == Approx(0.3));
+  CHECK(sh.walls[wall_tube_inner].roughness_ra == Approx(25e-6));
+  CHECK(sh.walls[wall_tube_inner].roughness_rq == Approx(1e-6));
+  CHECK(sh.walls[wall_tube_inner].roughness_rsm == Approx(10e-6));
+  const Scene pl = load_scene((scenes / "wurster_power-law.toml").string());
+  for (int w = 0; w < num_walls; ++w) CHECK(pl.walls[w].power_a == Approx(flagship.walls[w].e_n));
+  CHECK(pl.walls[wall_vessel].power_b == Approx(0.25));
+  const Scene tn = load_scene((scenes / "wurster_thornton-ning.toml").string());
+  CHECK(tn.walls[wall_top].yield_velocity == -1.0);  // derived from the materials
+  CHECK(tn.walls[wall_top].yield_pressure == Approx(1e9));
+  CHECK(tn.walls[wall_top].youngs_modulus == Approx(70e9));
+  CHECK(tn.walls[wall_top].wall_youngs_modulus == Approx(200e9));
 }

@@ -1,0 +1,57 @@
+// impact_statistics.hpp: per-wall and per-zone impact statistics gathered inside the push:
+// counts, mean normal speed, mean angle, mean e_n and e_t applied, and histograms of impact
+// angle and speed. Integer atomics (fixed point for sums): exact and order-free, so the
+// tables are identical on 1 or N threads and on any backend.
+#pragma once
+#include <cstdint>
+
+#include "int_sum_reducer.hpp"
+#include "spout_bed.hpp"
+
+namespace spoutflow {
+
+namespace istat {
+constexpr int count = 0, vn_sum = 1, theta_sum = 2, en_sum = 3, et_sum = 4;
+constexpr int angle_bins = 18;              // 5 degree bins over 0..90 degrees from the wall
+constexpr double angle_bin_deg = 5.0;
+constexpr int speed_bins = 21;              // 0.25 m/s bins over 0..5 m/s, the last one open-ended
+constexpr double speed_bin = 0.25;          // m/s
+constexpr int angle_hist = 5;
+constexpr int speed_hist = angle_hist + angle_bins;
+constexpr int fields = speed_hist + speed_bins;
+constexpr int rows = num_walls + num_zones;  // walls first, then the zone the impact happened in
+constexpr double unit = 1e-6;                // fixed-point resolution of the sums (m/s, rad, 1)
+}  // namespace istat
+
+template <class Mem>
+struct ImpactRecorder {
+  Kokkos::View<std::int64_t**, Mem> data;   // (rows, fields)
+
+  ImpactRecorder() = default;
+  explicit ImpactRecorder(const std::string& label) : data(label, istat::rows, istat::fields) {}
+
+  template <class Real>
+  KOKKOS_INLINE_FUNCTION void record(int wall, int zone, Real vn_abs, Real theta, Real en, Real et) const {
+    const double deg = double(theta) * (180.0 / 3.14159265358979323846);
+    int ab = int(deg / istat::angle_bin_deg);
+    ab = ab < 0 ? 0 : (ab >= istat::angle_bins ? istat::angle_bins - 1 : ab);
+    int sb = int(double(vn_abs) / istat::speed_bin);
+    sb = sb < 0 ? 0 : (sb >= istat::speed_bins ? istat::speed_bins - 1 : sb);
+    const std::int64_t add[5] = {1, to_fixed(vn_abs, istat::unit), to_fixed(theta, istat::unit),
+                                 to_fixed(en, istat::unit), to_fixed(et, istat::unit)};
+    const int rows[2] = {wall, num_walls + zone};
+    for (int r : rows) {
+      for (int f = 0; f < 5; ++f) Kokkos::atomic_add(&data(r, f), add[f]);
+      Kokkos::atomic_add(&data(r, istat::angle_hist + ab), std::int64_t(1));
+      Kokkos::atomic_add(&data(r, istat::speed_hist + sb), std::int64_t(1));
+    }
+  }
+};
+
+// An ImpactRecorder that records nothing, for callers that don't want the statistics.
+struct NoImpactRecorder {
+  template <class Real>
+  KOKKOS_INLINE_FUNCTION void record(int, int, Real, Real, Real, Real) const {}
+};
+
+}  // namespace spoutflow
