@@ -1,6 +1,7 @@
 // push_harness.hpp: small helpers for the push tests: particles placed from the host, stepped
 // with a chosen physics combination on a chosen execution space, and read back.
 #pragma once
+#include <random>
 #include <vector>
 
 #include "gas_analytic.hpp"
@@ -79,6 +80,24 @@ PushParams<Real> params(double dt, Vec3<double> accel, double rho_p = 2500.0, do
   p.fluid = {Real(rho_g), Real(mu)};
   p.contact_tol = default_contact_tol<Real>();
   return p;
+}
+
+// n particles of diameter d at random points of the flagship geometry's gas, moving at `speed`
+// in random directions (fixed seed): the load for the leak, energy and determinism tests.
+inline std::vector<HostParticle<double>> fast_cloud(std::size_t n, double speed, double d, std::uint64_t seed) {
+  const SpoutBed<double> bed{SpoutBedParams{}};
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<HostParticle<double>> out;
+  while (out.size() < n) {
+    const Vec3<double> x{0.075 * U(rng), 0.075 * U(rng), 0.3 + 0.3 * U(rng)};
+    if (bed.phi(x) < 0.5 * d * 1.01) continue;
+    Vec3<double> dir{U(rng), U(rng), U(rng)};
+    const double l = norm(dir);
+    if (l < 0.1 || l > 1.0) continue;
+    out.push_back({x, dir * (speed / l), d});
+  }
+  return out;
 }
 
 // A tall bed, so free-flight tests never meet a wall.

@@ -5,7 +5,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <random>
 
 #include "push_harness.hpp"
 
@@ -251,24 +250,6 @@ TEST_CASE("a specular bounce off the curved vessel wall matches the analytic con
   CHECK(o.p[0].x.y == Approx(x_expected.y).margin(1e-9));
 }
 
-namespace {
-// Fast particles in random directions everywhere in the gas of the flagship geometry.
-std::vector<HostParticle<double>> fast_cloud(std::size_t n, double speed, double d, std::uint64_t seed) {
-  const SpoutBed<double> bed{SpoutBedParams{}};
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  std::vector<HostParticle<double>> out;
-  while (out.size() < n) {
-    const Vec3<double> x{0.075 * U(rng), 0.075 * U(rng), 0.3 + 0.3 * U(rng)};
-    if (bed.phi(x) < 0.5 * d * 1.01) continue;
-    Vec3<double> dir{U(rng), U(rng), U(rng)};
-    const double l = norm(dir);
-    if (l < 0.1 || l > 1.0) continue;
-    out.push_back({x, dir * (speed / l), d});
-  }
-  return out;
-}
-}  // namespace
 
 TEST_CASE("no particle leaks through a wall at huge time steps", "[push][walls][leak]") {
   const SpoutBed<double> bed{SpoutBedParams{}};

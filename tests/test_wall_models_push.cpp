@@ -4,7 +4,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <random>
 
 #include "push_harness.hpp"
 #include "zone_statistics.hpp"
@@ -39,22 +38,6 @@ WallModelSet<double> all_walls(const WallModel<double>& m) {
   WallModelSet<double> s{};
   for (auto& w : s.wall) w = m;
   return s;
-}
-
-std::vector<HostParticle<double>> cloud(std::size_t n, double speed, double d, std::uint64_t seed) {
-  const SpoutBed<double> bed{SpoutBedParams{}};
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  std::vector<HostParticle<double>> out;
-  while (out.size() < n) {
-    const Vec3<double> x{0.075 * U(rng), 0.075 * U(rng), 0.3 + 0.3 * U(rng)};
-    if (bed.phi(x) < 0.5 * d * 1.01) continue;
-    Vec3<double> dir{U(rng), U(rng), U(rng)};
-    const double l = norm(dir);
-    if (l < 0.1 || l > 1.0) continue;
-    out.push_back({x, dir * (speed / l), d});
-  }
-  return out;
 }
 
 double total_ke(const ParticleStore<double>& p) {   // per unit mass: |v|^2/2 + (1/5) R^2 |w|^2
@@ -124,7 +107,7 @@ TEST_CASE("no leaks with every impact model: fast particles, huge time steps, fl
   const QuiescentGas<double> gas;
   for (const char* name : {"fixed", "grant-tabakoff", "forder", "thornton-ning", "power-law", "hard-sphere", "sommerfeld-huber"}) {
     const auto walls = all_walls(preset(name));
-    const auto init = cloud(20000, 10.0, 1e-3, 5);   // 5 cm per step: 17 wall thicknesses
+    const auto init = fast_cloud(20000, 10.0, 1e-3, 5);   // 5 cm per step: 17 wall thicknesses
     ParticleStore<double> p(init.size(), walls.any_rotation());
     load(p, init);
     auto prm = params<double>(5e-3, {0, 0, -9.81});
@@ -153,7 +136,7 @@ TEST_CASE("friction and spin: total kinetic energy never grows, and is kept with
     if (beta0 == 1.0) m.friction = 1e6;   // always sticking: the perfectly rough elastic wall (PHYSICS 2.4)
     const auto walls = all_walls(m);
     ParticleStore<double> p(2000, true);
-    load(p, cloud(2000, 10.0, 1e-3, 9));
+    load(p, fast_cloud(2000, 10.0, 1e-3, 9));
     auto prm = params<double>(2e-3, {0, 0, 0});
     double ke = total_ke(p);
     const double ke0 = ke;
@@ -204,7 +187,7 @@ TEST_CASE("rough walls: the same particles on 1 thread (Serial) and 2 threads (O
   const SpoutBed<double> bed{SpoutBedParams{}};
   const SpoutGas<double> gas(SpoutGasParams{0.025, 0.028, 0.075, 0.01, 0.015, 0.215, 10.0, 0.5, 30.0});
   const auto walls = all_walls(preset("sommerfeld-huber"));
-  const auto init = cloud(3000, 3.0, 1e-3, 21);
+  const auto init = fast_cloud(3000, 3.0, 1e-3, 21);
   auto run = [&](auto exec) {
     using E = decltype(exec);
     ParticleStore<double, typename E::memory_space> p(init.size(), true);
