@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SPOUTFLOW_BUILD_TESTS "Build the Catch2 tests" ON)
 option(SPOUTFLOW_BUILD_PERF "Build the benchmarks in perf/" ON)
 option(SPOUTFLOW_WERROR "Treat warnings as errors" OFF)
+option(SPOUTFLOW_REQUIRE_CUDA "Fail unless the Kokkos found has CUDA (the cuda preset)" OFF)
 
 # Kokkos: a user's own (-DKokkos_ROOT=...) wins; otherwise the one tools/bootstrap.sh built.
 set(_spoutflow_kokkos_cache "$ENV{HOME}/.cache/spoutflow/kokkos-3.4.01-openmp")
@@ -22,7 +23,12 @@ if(DEFINED ENV{SPOUTFLOW_CACHE})
 endif()
 find_package(Kokkos REQUIRED HINTS "${_spoutflow_kokkos_cache}")
 message(STATUS "spoutflow: Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}; devices: ${Kokkos_DEVICES}")
-if(NOT "OPENMP" IN_LIST Kokkos_DEVICES)
+if(SPOUTFLOW_REQUIRE_CUDA AND NOT "CUDA" IN_LIST Kokkos_DEVICES)
+  message(FATAL_ERROR "spoutflow: SPOUTFLOW_REQUIRE_CUDA is ON but the Kokkos in ${Kokkos_DIR} has no CUDA "
+                      "(devices: ${Kokkos_DEVICES}). Build one with tools/bootstrap.sh --cuda and pass "
+                      "-DKokkos_ROOT=<the prefix it prints>.")
+endif()
+if(NOT "OPENMP" IN_LIST Kokkos_DEVICES AND NOT "CUDA" IN_LIST Kokkos_DEVICES)
   message(WARNING "spoutflow: this Kokkos has no OpenMP backend; kernels will run on one thread. "
                   "Run tools/bootstrap.sh to build Kokkos with OpenMP.")
 endif()
@@ -35,6 +41,13 @@ target_compile_options(spoutflow_warnings INTERFACE -Wall -Wextra
   $<$<BOOL:${SPOUTFLOW_WERROR}>:-Werror>)
 
 add_subdirectory(common)
+# CUDA: nvcc only warns when device code calls host-only code (20011/20014, constexpr: 20013/20015)
+# or a device lambda captures `this` (20178); make those errors for everything that uses Kokkos.
+if("CUDA" IN_LIST Kokkos_DEVICES)
+  foreach(_diag 20011 20013 20014 20015 20178)
+    target_compile_options(spoutflow_common INTERFACE "SHELL:-Xcudafe --diag_error=${_diag}")
+  endforeach()
+endif()
 add_subdirectory(geometry)
 add_subdirectory(kernels)
 add_subdirectory(src)

@@ -1,6 +1,26 @@
 // kokkos_compat.hpp: every difference between Kokkos 3.4, 4.x and 5.x that spoutflow meets,
 // in one place (math namespace, initialization settings, thread-count flag, profiling regions).
 #pragma once
+
+#ifdef SPOUTFLOW_HOST_ONLY
+// A host-only translation unit: src/scene.cpp in a CUDA build (see src/CMakeLists.txt). It runs
+// no kernels, and toml++ 3.3 does not get through nvcc (cudafe++ loses a local alias inside a
+// generic lambda, marzer/tomlplusplus#213), so the host compiler builds it without Kokkos, whose
+// CUDA headers need nvcc. The device-callable headers it includes become plain inline host code
+// with the std:: math that Kokkos' own functions call on the host.
+#include <cmath>
+#define KOKKOS_INLINE_FUNCTION inline
+#define KOKKOS_FUNCTION
+namespace spoutflow::kmath {
+using std::sqrt; using std::exp; using std::expm1; using std::pow; using std::atan2; using std::cos;
+using std::sin; using std::log; using std::isfinite; using std::cbrt; using std::hypot;
+template <class T> inline constexpr T min(T a, T b) { return b < a ? b : a; }
+template <class T> inline constexpr T max(T a, T b) { return a < b ? b : a; }
+template <class T> inline constexpr T abs(T a) { return a < T(0) ? -a : a; }
+template <class T> inline constexpr T clamp(T a, T lo, T hi) { return a < lo ? lo : (hi < a ? hi : a); }
+}  // namespace spoutflow::kmath
+#else  // SPOUTFLOW_HOST_ONLY
+
 #include <Kokkos_Core.hpp>
 #include <Kokkos_ScatterView.hpp>
 #include <string>
@@ -70,3 +90,5 @@ inline int host_concurrency() {
 }
 
 }  // namespace spoutflow::compat
+
+#endif  // SPOUTFLOW_HOST_ONLY

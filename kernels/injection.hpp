@@ -24,7 +24,8 @@ template <class Exec, class Real, class Mem>
 std::int64_t inject_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
                               const InjectionRegion& reg, std::uint64_t seed) {
   const auto x = p.x, y = p.y, z = p.z, vx = p.vx, vy = p.vy, vz = p.vz, dia = p.d;
-  const auto id = p.id, status = p.status, impacts = p.impacts, last_wall = p.last_wall;
+  const auto id = p.id, impacts = p.impacts;              // uint32 (one type per auto declaration)
+  const auto status = p.status, last_wall = p.last_wall;  // uint8
   const InjectionRegion R = reg;
   std::int64_t failed = 0;
   auto kernel = KOKKOS_LAMBDA(const std::size_t i, std::int64_t& nfail) {

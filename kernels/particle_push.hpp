@@ -60,7 +60,8 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutB
   using Segment = typename Integrator::template segment<Real>;
   const auto x = p.x, y = p.y, z = p.z, vx = p.vx, vy = p.vy, vz = p.vz, dia = p.d;
   const auto wx = p.wx, wy = p.wy, wz = p.wz;
-  const auto id = p.id, status = p.status, impacts = p.impacts, last_wall = p.last_wall;
+  const auto id = p.id, impacts = p.impacts;              // uint32 (one type per auto declaration)
+  const auto status = p.status, last_wall = p.last_wall;  // uint8
   const PushParams<Real> P = prm;
   const Real mu18 = Real(18) * prm.fluid.viscosity;   // 1/tau_p = 18 mu / (rho_p d^2)
 

@@ -6,7 +6,12 @@ add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_pu
                test_wall_models_push.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-catch_discover_tests(spoutflow_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
+if("CUDA" IN_LIST Kokkos_DEVICES)
+  # Discovery runs the binary after linking, and a CUDA binary needs a GPU: register it whole.
+  add_test(NAME spoutflow_tests COMMAND spoutflow_tests)
+else()
+  catch_discover_tests(spoutflow_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
+endif()
 
 # The command line, end to end: bad input is refused with a message and exit code 2.
 set(_cli $<TARGET_FILE:spoutflow>)
