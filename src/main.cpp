@@ -45,6 +45,13 @@ void apply_overrides(spoutflow::Scene& s, const RunArgs& a) {
   spoutflow::validate_scene(s);
 }
 
+// summary.json, impacts.csv and zones.csv of one run, each written atomically.
+void write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
+  spoutflow::write_file_atomic(dir + "/summary.json", spoutflow::summary_json(r));
+  spoutflow::write_file_atomic(dir + "/impacts.csv", spoutflow::impacts_csv(r));
+  spoutflow::write_file_atomic(dir + "/zones.csv", spoutflow::zones_csv(r));
+}
+
 int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
   spoutflow::Scene s = spoutflow::load_scene(a.scene);
   apply_overrides(s, a);
@@ -53,10 +60,8 @@ int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
   spoutflow::RunOptions opts;
   opts.quiet = a.quiet;
   const spoutflow::RunResult r = spoutflow::run_scene(s, opts);
+  write_run_outputs(s.output_dir, r);
   const std::string path = s.output_dir + "/summary.json";
-  spoutflow::write_file_atomic(path, spoutflow::summary_json(r));
-  spoutflow::write_file_atomic(s.output_dir + "/impacts.csv", spoutflow::impacts_csv(r));
-  spoutflow::write_file_atomic(s.output_dir + "/zones.csv", spoutflow::zones_csv(r));
   if (!a.quiet) std::cerr << "\n";
   spoutflow::print_summary(r, std::cout);
   std::cout << "summary written to " << path << " (tables: impacts.csv, zones.csv)\n";
@@ -89,9 +94,7 @@ int do_compare(const RunArgs& a, const std::vector<std::string>& models, const s
   for (std::size_t k = 0; k < scenes.size(); ++k) {
     if (!a.quiet) std::cerr << "[spoutflow] compare: " << models[k] << " (" << k + 1 << "/" << scenes.size() << ")\n";
     results.push_back(spoutflow::run_scene(scenes[k], opts));
-    spoutflow::write_file_atomic(scenes[k].output_dir + "/summary.json", spoutflow::summary_json(results.back()));
-    spoutflow::write_file_atomic(scenes[k].output_dir + "/impacts.csv", spoutflow::impacts_csv(results.back()));
-    spoutflow::write_file_atomic(scenes[k].output_dir + "/zones.csv", spoutflow::zones_csv(results.back()));
+    write_run_outputs(scenes[k].output_dir, results.back());
   }
   const std::string table = spoutflow::compare_table(models, results);
   std::cout << table;
