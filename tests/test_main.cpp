@@ -5,7 +5,12 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <cstdlib>
+
 int main(int argc, char* argv[]) {
+  // Unset, Kokkos prints an OMP_PROC_BIND advice on stdout, which CTest's test discovery
+  // (which lists the tests through stdout) would take for test names.
+  setenv("OMP_PROC_BIND", "false", /*overwrite=*/0);
   Kokkos::initialize();
   const int rc = Catch::Session().run(argc, argv);
   Kokkos::finalize();
