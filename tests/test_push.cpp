@@ -131,7 +131,7 @@ TEST_CASE("explicit Euler converges to the exact solution at first order", "[pus
   CHECK(err[2] / v_exact < 5e-3);   // small-dt Euler agrees with the exact (and exponential) answer
 }
 
-TEST_CASE("exponential integrator stays finite and relaxes to the gas for tau_p/dt = 1e-6; Euler is caught by the watchdog",
+TEST_CASE("tau_p/dt = 1e-6: the exponential update relaxes to the gas, explicit Euler is caught by the watchdog",
           "[push][integrator][extreme]") {
   // d = 0.1 um glass: tau_p = 7.7e-8 s; dt = 0.077 s gives tau_p / dt = 1e-6.
   const double d = 1e-7, rho_p = 2500;
