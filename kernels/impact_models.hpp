@@ -105,13 +105,18 @@ KOKKOS_INLINE_FUNCTION Real normal_restitution(const WallModel<Real>& m, Real th
       // Grant & Tabakoff, J. Aircraft 12(5) (1975) 471, radian form (PHYSICS.md 2.2). Fitted to
       // sand on 2024 aluminium at erosion-tunnel speeds: at the 1-5 m/s of a Wurster tube this is
       // an extrapolation.
-      e = Real(0.993) + theta * (Real(-1.76) + theta * (Real(1.56) + theta * Real(-0.49)));
+      {
+        const Real c[max_poly] = {Real(0.993), Real(-1.76), Real(1.56), Real(-0.49), Real(0), Real(0)};
+        e = poly(c, theta);
+      }
       break;
     case NormalLaw::forder:
       // Forder, Thew & Harrison, Wear 216 (1998) 184, sand on AISI 4130 (PHYSICS.md 2.3).
       // [R]: coefficients as reproduced in erosion tutorials, not verified against the paper.
-      e = Real(0.988) +
-          theta * (Real(-0.78) + theta * (Real(0.19) + theta * (Real(-0.024) + theta * Real(0.027))));
+      {
+        const Real c[max_poly] = {Real(0.988), Real(-0.78), Real(0.19), Real(-0.024), Real(0.027), Real(0)};
+        e = poly(c, theta);
+      }
       break;
     case NormalLaw::polynomial: e = poly(m.cn, theta); break;
     case NormalLaw::thornton_ning: {
@@ -147,13 +152,17 @@ KOKKOS_INLINE_FUNCTION Real tangential_restitution(const WallModel<Real>& m, Rea
     case TangentialLaw::fixed: e = m.e_t; break;
     case TangentialLaw::grant_tabakoff:
       // Grant & Tabakoff 1975, radian form (PHYSICS.md 2.2; sand on Al at erosion speeds).
-      e = Real(0.988) + theta * (Real(-1.66) + theta * (Real(2.11) + theta * Real(-0.67)));
+      {
+        const Real c[max_poly] = {Real(0.988), Real(-1.66), Real(2.11), Real(-0.67), Real(0), Real(0)};
+        e = poly(c, theta);
+      }
       break;
     case TangentialLaw::forder:
       // Forder et al. 1998 (PHYSICS.md 2.3), [R]: coefficients not verified against the paper.
-      e = Real(1) +
-          theta * (Real(-0.78) +
-                   theta * (Real(0.84) + theta * (Real(-0.21) + theta * (Real(0.028) + theta * Real(-0.022)))));
+      {
+        const Real c[max_poly] = {Real(1), Real(-0.78), Real(0.84), Real(-0.21), Real(0.028), Real(-0.022)};
+        e = poly(c, theta);
+      }
       break;
     case TangentialLaw::polynomial: e = poly(m.ct, theta); break;
     case TangentialLaw::friction: e = Real(1); break;  // not an angle law: see rebound()

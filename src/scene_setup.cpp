@@ -113,8 +113,7 @@ double check_injection_region(const Scene& s) {
 }
 
 std::uint64_t particle_bytes(const Scene& s) {
-  bool spin = false;
-  for (int w = 0; w < num_walls; ++w) spin = spin || s.walls[w].tangential == TangentialLaw::friction;
+  const bool spin = !all_walls_fixed(s) && wall_model_set<double>(s).any_rotation();   // as the run decides it
   const std::uint64_t per = s.precision == Precision::float32 ? ParticleStore<float>::bytes_per_particle(spin)
                                                               : ParticleStore<double>::bytes_per_particle(spin);
   return per * std::uint64_t(s.count);
