@@ -12,9 +12,15 @@ if("CUDA" IN_LIST Kokkos_DEVICES)
   target_link_libraries(spoutflow_scene_host PRIVATE tomlplusplus::tomlplusplus spoutflow_warnings)
   set(_spoutflow_scene_src $<TARGET_OBJECTS:spoutflow_scene_host>)
 endif()
-add_library(spoutflow_engine STATIC ${_spoutflow_scene_src} scene_setup.cpp simulation.cpp summary.cpp)
+# HDF5 (C API, Debian's libhdf5-dev) for snapshots and checkpoints.
+enable_language(C)   # FindHDF5 probes its wrapper with a C file
+find_package(HDF5 REQUIRED COMPONENTS C)
+add_library(spoutflow_engine STATIC ${_spoutflow_scene_src} scene_setup.cpp simulation.cpp summary.cpp
+            hdf5_file.cpp snapshot.cpp checkpoint.cpp)
 target_include_directories(spoutflow_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(spoutflow_engine PUBLIC spoutflow_kernels tomlplusplus::tomlplusplus)
+target_include_directories(spoutflow_engine SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(spoutflow_engine PUBLIC spoutflow_kernels tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES})
+target_compile_definitions(spoutflow_engine PRIVATE ${HDF5_C_DEFINITIONS})
 target_compile_definitions(spoutflow_engine PUBLIC SPOUTFLOW_VERSION="${PROJECT_VERSION}")
 
 add_executable(spoutflow main.cpp)

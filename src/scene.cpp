@@ -144,9 +144,9 @@ using Reals = std::vector<double>;
 // One key's value, read from a file or from a Scene. Choices travel as their TOML spelling.
 using Value = std::variant<double, std::int64_t, std::string, Vec3d, Reals>;
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
+std::string number(double v, int digits = 6) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
 }
 
@@ -167,21 +167,23 @@ std::string in_quotes(std::string_view s) {
   return out + "\"";
 }
 
-std::string show(const Value& v) {
+// digits: significant digits of reals (17 round-trips a double exactly)
+std::string show(const Value& v, int digits = 6) {
   struct Printer {
-    std::string operator()(double x) const { return number(x); }
+    int digits;
+    std::string operator()(double x) const { return number(x, digits); }
     std::string operator()(std::int64_t i) const { return std::to_string(i); }
     std::string operator()(const std::string& s) const { return in_quotes(s); }
     std::string operator()(const Vec3d& a) const {
-      return "[" + number(a[0]) + ", " + number(a[1]) + ", " + number(a[2]) + "]";
+      return "[" + number(a[0], digits) + ", " + number(a[1], digits) + ", " + number(a[2], digits) + "]";
     }
     std::string operator()(const Reals& a) const {
       std::string out = "[";
-      for (std::size_t i = 0; i < a.size(); ++i) out += (i ? ", " : "") + number(a[i]);
+      for (std::size_t i = 0; i < a.size(); ++i) out += (i ? ", " : "") + number(a[i], digits);
       return out + "]";
     }
   };
-  return std::visit(Printer{}, v);
+  return std::visit(Printer{digits}, v);
 }
 
 // What the file said, whatever its type, for messages about values of the wrong type.
@@ -1133,6 +1135,18 @@ Scene load_scene(const std::string& path) {
 }
 
 void validate_scene(const Scene& s) { check(s, Report(s.source)); }
+
+std::string scene_state_text(const Scene& s) {
+  std::string out;
+  for (const Section& sec : schema()) {
+    if (sec.name == "output") continue;
+    for (const Key& k : sec.keys) {
+      if (!k.load || (sec.name == "run" && (k.name == "duration" || k.name == "steps"))) continue;
+      out += sec.name + "." + k.name + " = " + show(k.load(s), 17) + "\n";
+    }
+  }
+  return out;
+}
 
 std::vector<std::string> wall_model_presets() {
   std::vector<std::string> out;

@@ -105,6 +105,11 @@ Scene load_scene(const std::string& path);
 // Re-checks the cross-key constraints (after command-line overrides, for instance); throws SceneError.
 void validate_scene(const Scene& s);
 
+// Every key that changes what a run computes, one `table.key = value` line each, reals exact:
+// all keys but run.duration, run.steps and [output]. A checkpoint stores it to refuse a
+// restart under another scene.
+std::string scene_state_text(const Scene& s);
+
 const char* to_string(Precision);
 const char* to_string(IntegratorKind);
 const char* to_string(DragKind);

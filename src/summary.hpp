@@ -2,18 +2,13 @@
 // the CLI prints.
 #pragma once
 #include <ostream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "io_error.hpp"
 #include "simulation.hpp"
 
 namespace spoutflow {
-
-class IoError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 std::string summary_json(const RunResult& r);
 std::string impacts_csv(const RunResult& r);   // one row per wall, units in the column names

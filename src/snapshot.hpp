@@ -1,0 +1,100 @@
+// snapshot.hpp: HDF5 snapshots of the particles (and of the gas field when a lattice gas runs)
+// at chosen times, and the XDMF index that lets ParaView open them as one time series.
+//
+// Files: <out>/snapshots/particles_<step>.h5 with /particles/{x,y,z,vx,vy,vz} (float64, m and
+// m/s), /particles/{id} (int64), /particles/{zone,last_wall} (int8; last_wall -1 = none) and root
+// attributes time (s) and step; <out>/snapshots/gas_<step>.h5 with /gas/{ux,uy,uz} (float64, m/s,
+// cell-centred, x fastest) and /gas/solid (uint8) on a uniform grid; <out>/particles.xdmf and
+// <out>/gas.xdmf list them. Every file is written atomically.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "particle_store.hpp"
+#include "spout_bed.hpp"
+
+namespace spoutflow {
+
+struct ParticleFrame {
+  std::int64_t step = 0;
+  double time = 0.0;
+  std::vector<double> x, y, z, vx, vy, vz;
+  std::vector<std::int64_t> id;
+  std::vector<std::int8_t> zone, last_wall;
+  std::size_t size() const { return x.size(); }
+};
+
+// A cell-centred gas velocity field on a uniform grid, x fastest: index = i + nx (j + ny k).
+struct GasFrame {
+  std::int64_t step = 0;
+  double time = 0.0;
+  int nx = 0, ny = 0, nz = 0;
+  std::array<double, 3> origin{};   // m, lower corner of cell (0, 0, 0)
+  double dx = 0.0;                  // m
+  std::vector<double> ux, uy, uz;   // m/s
+  std::vector<std::uint8_t> solid;  // 1 in walls
+};
+
+void write_particle_frame(const std::string& path, const ParticleFrame& f);
+ParticleFrame read_particle_frame(const std::string& path);
+void write_gas_frame(const std::string& path, const GasFrame& f);
+GasFrame read_gas_frame(const std::string& path);
+
+// XDMF 3 text for the particle and gas series (files relative to the output folder, where the XDMF files are).
+struct SnapshotRef {
+  std::int64_t step;
+  double time;
+  std::size_t count;
+  std::string file;
+};
+std::string particles_xdmf(const std::vector<SnapshotRef>& frames);
+std::string gas_xdmf(const std::vector<SnapshotRef>& frames, const GasFrame& grid);
+
+// Keeps the list of snapshots of a run and rewrites the XDMF files after each one.
+class SnapshotSeries {
+ public:
+  explicit SnapshotSeries(std::string out_dir);
+  // Writes the frame and updates <out>/particles.xdmf; returns the file written.
+  std::string add(const ParticleFrame& f);
+  std::string add(const GasFrame& f);
+  std::size_t particle_frames() const { return particles_.size(); }
+
+ private:
+  std::string dir_;
+  std::vector<SnapshotRef> particles_, gas_;
+  GasFrame gas_shape_;   // grid of the gas frames (the data are not kept)
+};
+
+// Copies the particles from wherever they live and adds the zone of each.
+template <class Real, class Mem>
+ParticleFrame particle_frame(const ParticleStore<Real, Mem>& p, const SpoutBed<double>& bed, std::int64_t step,
+                             double time) {
+  ParticleFrame f;
+  f.step = step;
+  f.time = time;
+  const std::size_t n = p.size();
+  auto copy = [n](const auto& view, auto& out) {
+    const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view);
+    out.resize(n);
+    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<typename std::decay_t<decltype(out)>::value_type>(h(i));
+  };
+  copy(p.x, f.x);
+  copy(p.y, f.y);
+  copy(p.z, f.z);
+  copy(p.vx, f.vx);
+  copy(p.vy, f.vy);
+  copy(p.vz, f.vz);
+  copy(p.id, f.id);
+  const auto wall = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.last_wall);
+  f.zone.resize(n);
+  f.last_wall.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    f.zone[i] = std::int8_t(bed.zone(Vec3<double>{f.x[i], f.y[i], f.z[i]}));
+    f.last_wall[i] = wall(i) == 255 ? std::int8_t(-1) : std::int8_t(wall(i));
+  }
+  return f;
+}
+
+}  // namespace spoutflow

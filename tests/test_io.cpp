@@ -1,0 +1,274 @@
+// test_io.cpp: HDF5 files (round trip, atomic replacement, damaged and truncated files),
+// particle and gas snapshots, checkpoint refusals.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "checkpoint.hpp"
+#include "hdf5_file.hpp"
+#include "scene.hpp"
+#include "snapshot.hpp"
+#include "summary.hpp"
+
+using namespace spoutflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "spoutflow-test-io";
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::vector<std::string> leftovers(const std::string& path) {
+  std::vector<std::string> out;
+  const fs::path p(path);
+  for (const auto& e : fs::directory_iterator(p.parent_path()))
+    if (e.path().filename().string().rfind(p.filename().string() + ".tmp.", 0) == 0) out.push_back(e.path().string());
+  return out;
+}
+
+void write_sample(const std::string& path, double first) {
+  H5Out out(path);
+  out.attribute("label", std::string("sample"));
+  out.attribute("pi", 3.141592653589793);
+  out.attribute("count", std::int64_t(-42));
+  out.write("a/b/doubles", std::vector<double>{first, -0.0, 1e-300, 1e300});
+  out.write("floats", std::vector<float>{1.5f, -2.25f});
+  out.write("i64", std::vector<std::int64_t>{-(std::int64_t(1) << 62), 7});
+  out.write("i32", std::vector<std::int32_t>{-5, 5});
+  out.write("u32", std::vector<std::uint32_t>{4294967295u});
+  out.write("u8", std::vector<std::uint8_t>{0, 255});
+  out.write("i8", std::vector<std::int8_t>{-128, 127});
+  out.write("empty", std::vector<double>{});
+  out.commit();
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("HDF5 round trip of every element type and attribute", "[io]") {
+  const std::string path = scratch("roundtrip.h5");
+  write_sample(path, 0.1);
+  const H5In in(path);
+  in.verify();
+  CHECK(in.attribute_string("label") == "sample");
+  CHECK(in.attribute_double("pi") == 3.141592653589793);
+  CHECK(in.attribute_int("count") == -42);
+  CHECK(in.read<double>("a/b/doubles") == std::vector<double>{0.1, -0.0, 1e-300, 1e300});
+  CHECK(in.read<float>("floats") == std::vector<float>{1.5f, -2.25f});
+  CHECK(in.read<std::int64_t>("i64") == std::vector<std::int64_t>{-(std::int64_t(1) << 62), 7});
+  CHECK(in.read<std::int32_t>("i32") == std::vector<std::int32_t>{-5, 5});
+  CHECK(in.read<std::uint32_t>("u32") == std::vector<std::uint32_t>{4294967295u});
+  CHECK(in.read<std::uint8_t>("u8") == std::vector<std::uint8_t>{0, 255});
+  CHECK(in.read<std::int8_t>("i8") == std::vector<std::int8_t>{-128, 127});
+  CHECK(in.read<double>("empty").empty());
+  CHECK(in.has("a/b/doubles"));
+  CHECK_FALSE(in.has("a/c/doubles"));
+  CHECK(leftovers(path).empty());
+
+  const std::string missing = message_of([&] { in.read<double>("nope"); });
+  CHECK(missing.find("has no dataset nope") != std::string::npos);
+  const std::string wrong = message_of([&] { in.read<float>("a/b/doubles"); });
+  CHECK(wrong.find("holds float64, expected float32") != std::string::npos);
+  const std::string sign = message_of([&] { in.read<std::int8_t>("u8"); });
+  CHECK(sign.find("holds uint8, expected int8") != std::string::npos);
+}
+
+TEST_CASE("An HDF5 write that is not committed leaves the earlier file intact", "[io]") {
+  const std::string path = scratch("atomic.h5");
+  write_sample(path, 1.0);
+  {
+    H5Out half(path);
+    half.write("a/b/doubles", std::vector<double>{2.0});
+    REQUIRE(leftovers(path).size() == 1);
+    // destroyed without commit, as when the run fails between opening and finishing
+  }
+  CHECK(leftovers(path).empty());
+  const H5In in(path);
+  in.verify();
+  CHECK(in.read<double>("a/b/doubles")[0] == 1.0);
+
+  const std::string where = message_of([] { H5Out bad("/nonexistent-spoutflow-dir/x.h5"); });
+  CHECK(where.find("/nonexistent-spoutflow-dir/x.h5.tmp.") != std::string::npos);
+}
+
+TEST_CASE("Truncated, damaged and foreign files are refused with the file named", "[io]") {
+  const std::string path = scratch("damaged.h5");
+  write_sample(path, 0.5);
+  const auto size = fs::file_size(path);
+
+  SECTION("truncated") {
+    fs::resize_file(path, size / 2);
+    const std::string m = message_of([&] {
+      const H5In in(path);
+      in.verify();
+    });
+    CHECK(m.rfind(path + ": ", 0) == 0);
+    CHECK(m.find("truncated") != std::string::npos);
+  }
+  SECTION("a flipped byte in the data") {
+    // the first double is 0.5 = 0x3FE0000000000000; find its bytes and change one
+    std::vector<char> bytes(size);
+    {
+      std::ifstream f(path, std::ios::binary);
+      f.read(bytes.data(), std::streamsize(size));
+    }
+    const double v = 0.5;
+    const std::string needle(reinterpret_cast<const char*>(&v), sizeof v);
+    const std::size_t at = std::string(bytes.begin(), bytes.end()).find(needle);
+    REQUIRE(at != std::string::npos);
+    bytes[at + 7] ^= 0x01;
+    {
+      std::ofstream f(path, std::ios::binary | std::ios::trunc);
+      f.write(bytes.data(), std::streamsize(size));
+    }
+    const H5In in(path);   // the structure is intact
+    const std::string m = message_of([&] { in.verify(); });
+    CHECK(m.find("content hash mismatch") != std::string::npos);
+  }
+  SECTION("not HDF5 at all") {
+    std::ofstream(path, std::ios::trunc) << "id,x\n1,2\n";
+    const std::string m = message_of([&] { const H5In in(path); });
+    CHECK(m == path + ": not an HDF5 file (or damaged at its start)");
+  }
+  SECTION("missing") {
+    fs::remove(path);
+    const std::string m = message_of([&] { const H5In in(path); });
+    CHECK(m.find(path + ": cannot read") == 0);
+  }
+}
+
+TEST_CASE("Particle and gas snapshots read back as written, with an XDMF index", "[io]") {
+  const std::string dir = scratch("snap-out");
+  fs::remove_all(dir);
+  SnapshotSeries series(dir);
+  ParticleFrame f;
+  f.step = 120;
+  f.time = 0.06;
+  for (int i = 0; i < 5; ++i) {
+    f.x.push_back(0.01 * i);
+    f.y.push_back(-0.02 * i);
+    f.z.push_back(0.1 + i);
+    f.vx.push_back(i);
+    f.vy.push_back(-i);
+    f.vz.push_back(2.5 * i);
+    f.id.push_back(1000 + i);
+    f.zone.push_back(std::int8_t(i % 4));
+    f.last_wall.push_back(std::int8_t(i - 1));
+  }
+  const std::string file = series.add(f);
+  f.step = 240;
+  f.time = 0.12;
+  series.add(f);
+  const ParticleFrame r = read_particle_frame(file);
+  CHECK(r.step == 120);
+  CHECK(r.time == 0.06);
+  CHECK(r.x == f.x);
+  CHECK(r.y == f.y);
+  CHECK(r.z == f.z);
+  CHECK(r.vx == f.vx);
+  CHECK(r.vy == f.vy);
+  CHECK(r.vz == f.vz);
+  CHECK(r.id == f.id);
+  CHECK(r.zone == f.zone);
+  CHECK(r.last_wall == f.last_wall);
+
+  GasFrame g;
+  g.nx = 3;
+  g.ny = 2;
+  g.nz = 4;
+  g.dx = 0.005;
+  g.origin = {-0.0075, -0.005, 0.0};
+  for (int c = 0; c < 24; ++c) {
+    g.ux.push_back(c);
+    g.uy.push_back(-c);
+    g.uz.push_back(0.5 * c);
+    g.solid.push_back(std::uint8_t(c % 3 == 0));
+  }
+  const GasFrame gr = read_gas_frame(series.add(g));
+  CHECK(gr.nx == 3);
+  CHECK(gr.ny == 2);
+  CHECK(gr.nz == 4);
+  CHECK(gr.dx == 0.005);
+  CHECK(gr.origin == g.origin);
+  CHECK(gr.uz == g.uz);
+  CHECK(gr.solid == g.solid);
+
+  std::ifstream x(dir + "/particles.xdmf");
+  const std::string xml((std::istreambuf_iterator<char>(x)), std::istreambuf_iterator<char>());
+  CHECK(xml.find("snapshots/particles_000120.h5:/particles/x") != std::string::npos);
+  CHECK(xml.find("snapshots/particles_000240.h5:/particles/vz") != std::string::npos);
+  CHECK(xml.find("<Time Value=\"0.12\"/>") != std::string::npos);
+  CHECK(fs::exists(dir + "/gas.xdmf"));
+  // the XML itself (well-formed, every path a dataset that exists) is checked by an independent
+  // reader in tests/check_xdmf.py, on a real run's output
+}
+
+TEST_CASE("A checkpoint is refused for another scene, version or format, naming what differs", "[io]") {
+  const std::string path = scratch("ckpt.h5");
+  Scene s;
+  const std::string text = scene_state_text(s);
+  REQUIRE(text.find("particles.count = 100000\n") != std::string::npos);
+  REQUIRE(text.find("run.duration") == std::string::npos);
+  {
+    CheckpointWriter w(path, text, "1.2.3");
+    std::int64_t step = 77;
+    w.io_scalar("step", step);
+    w.commit();
+  }
+  SECTION("same scene and version: the state comes back") {
+    CheckpointReader r(path, text, "1.2.3");
+    std::int64_t step = 0;
+    r.io_scalar("step", step);
+    CHECK(step == 77);
+    const std::string m = message_of([&] {
+      std::int64_t two[2];
+      r.io_array("step", two, 2);
+    });
+    CHECK(m.find("state/step has 1 values, this run has 2") != std::string::npos);
+  }
+  SECTION("another scene") {
+    Scene other = s;
+    other.count = 2000;
+    const std::string m = message_of([&] { CheckpointReader r(path, scene_state_text(other), "1.2.3"); });
+    CHECK(m.find("from another scene: particles.count = 2000 here, 100000 in the checkpoint") != std::string::npos);
+  }
+  SECTION("only duration, steps and output may change") {
+    Scene longer = s;
+    longer.duration = 10.0;
+    longer.steps = 5;
+    longer.output_dir = "elsewhere";
+    CHECK_NOTHROW(CheckpointReader(path, scene_state_text(longer), "1.2.3"));
+  }
+  SECTION("another version") {
+    const std::string m = message_of([&] { CheckpointReader r(path, text, "9.9.9"); });
+    CHECK(m.find("written by spoutflow 1.2.3, this is 9.9.9") != std::string::npos);
+  }
+  SECTION("a snapshot is not a checkpoint") {
+    const std::string snap = scratch("not-a-ckpt.h5");
+    write_sample(snap, 1.0);
+    const std::string m = message_of([&] { CheckpointReader r(snap, text, "1.2.3"); });
+    CHECK(m.find("not a spoutflow checkpoint") != std::string::npos);
+  }
+}
+
+TEST_CASE("An output folder that cannot be written fails before the run, naming it", "[io]") {
+  const std::string file = scratch("a-file");
+  std::ofstream(file) << "x";
+  const std::string m = message_of([&] { prepare_output_dir(file + "/out"); });
+  CHECK(m.rfind(file + "/out: cannot create the output folder", 0) == 0);
+}
