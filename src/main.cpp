@@ -27,9 +27,10 @@ enum Exit { exit_ok = 0, exit_input = 2, exit_numerics = 3, exit_io = 4, exit_me
 struct RunArgs {
   std::string scene;
   std::optional<std::int64_t> particles, steps;
-  std::optional<double> time, warmup;
+  std::optional<double> time, warmup, snapshots;
   std::optional<std::uint64_t> seed;
   std::optional<std::string> out, precision;
+  std::string restart;
   int threads = 0;
   bool quiet = false;
 };
@@ -41,6 +42,7 @@ void apply_overrides(spoutflow::Scene& s, const RunArgs& a) {
   if (a.warmup) s.warmup = *a.warmup;
   if (a.seed) s.seed = *a.seed;
   if (a.out) s.output_dir = *a.out;
+  if (a.snapshots) s.snapshot_interval = *a.snapshots;
   if (a.precision) s.precision = *a.precision == "float" ? spoutflow::Precision::float32 : spoutflow::Precision::float64;
   spoutflow::validate_scene(s);
 }
@@ -59,12 +61,20 @@ int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
   spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
   spoutflow::RunOptions opts;
   opts.quiet = a.quiet;
+  opts.write_outputs = true;
+  opts.restart_from = a.restart;
   const spoutflow::RunResult r = spoutflow::run_scene(s, opts);
   write_run_outputs(s.output_dir, r);
   const std::string path = s.output_dir + "/summary.json";
   if (!a.quiet) std::cerr << "\n";
   spoutflow::print_summary(r, std::cout);
   std::cout << "summary written to " << path << " (tables: impacts.csv, zones.csv)\n";
+  if (r.snapshots > 0)
+    std::cout << r.snapshots << " particle snapshots in " << s.output_dir << "/snapshots (ParaView: open "
+              << s.output_dir << "/particles.xdmf)\n";
+  if (!r.checkpoint.empty())
+    std::cout << "checkpoint: " << r.checkpoint << " (continue with: spoutflow run " << a.scene
+              << " --restart " << r.checkpoint << " --time <longer>)\n";
   if (r.errors > 0 || r.wall_violations > 0) {
     std::cerr << "spoutflow: numerical failure: " << r.errors << " particles became non-finite, " << r.wall_violations
               << " ended inside a wall\n";
@@ -140,10 +150,16 @@ int main(int argc, char** argv) {
     sub->add_option("--seed", ra.seed, "random seed (overrides run.seed)");
     sub->add_option("--out,-o", ra.out, "output folder (overrides output.dir)");
     sub->add_option("--precision", ra.precision, "float or double (overrides run.precision)")->check(CLI::IsMember({"float", "double"}));
+    sub->add_option("--snapshots", ra.snapshots, "s between HDF5 particle snapshots, 0: none (overrides output.snapshot_interval)")
+        ->check(CLI::NonNegativeNumber);
     sub->add_flag("--quiet,-q", ra.quiet, "no progress line");
   };
-  CLI::App* run = app.add_subcommand("run", "run a scene; writes <out>/summary.json, impacts.csv, zones.csv");
+  CLI::App* run = app.add_subcommand(
+      "run", "run a scene; writes <out>/summary.json, impacts.csv, zones.csv, checkpoint.h5 and any snapshots");
   add_run_options(run);
+  run->add_option("--restart", ra.restart,
+                  "continue from a checkpoint of the same scene (run.duration, run.steps and [output] may differ)")
+      ->check(CLI::ExistingFile);
   CLI::App* cmp = app.add_subcommand("compare", "run a scene once per wall-impact model and tabulate the velocities");
   add_run_options(cmp);
   std::vector<std::string> models = spoutflow::wall_model_presets();

@@ -10,17 +10,19 @@ namespace spoutflow {
 
 class Progress {
  public:
-  Progress(bool quiet, double every_s, double t_end, std::int64_t particles)
+  // t_start: simulated time the run starts from (a restart), so rate and ETA are of this part
+  Progress(bool quiet, double every_s, double t_end, std::int64_t particles, double t_start = 0.0)
       : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0), every_(tty_ ? 0.25 : every_s), t_end_(t_end),
-        particles_(particles) {}
+        t_start_(t_start), particles_(particles) {}
 
-  // elapsed: wall-clock seconds; t: simulated seconds; steps: steps done
+  // elapsed: wall-clock seconds; t: simulated seconds; steps: steps done since t_start
   void update(double elapsed, double t, std::int64_t steps, bool last = false) {
     if (quiet_ || (!last && elapsed - last_ < every_)) return;
     last_ = elapsed;
     const double frac = t_end_ > 0 ? t / t_end_ : 1.0;
     const double rate = elapsed > 0 ? double(steps) * double(particles_) / elapsed : 0.0;
-    const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
+    const double part = t_end_ > t_start_ ? (t - t_start_) / (t_end_ - t_start_) : 1.0;
+    const double eta = part > 0 ? elapsed * (1.0 - part) / part : 0.0;
     std::fprintf(stderr, "%s[spoutflow] t = %.4f / %.4f s  %5.1f %%  %.3g particle-steps/s  ETA %s%s",
                  tty_ ? "\r" : "", t, t_end_, 100.0 * frac, rate, clock(eta).c_str(), tty_ && !last ? "   " : "\n");
     std::fflush(stderr);
@@ -35,7 +37,7 @@ class Progress {
     return buf;
   }
   bool quiet_, tty_;
-  double every_, t_end_;
+  double every_, t_end_, t_start_;
   std::int64_t particles_;
   double last_ = -1e30;
 };

@@ -68,6 +68,13 @@ const char* to_string(GasKind k) {
   }
   return "?";
 }
+const char* to_string(CheckpointWhen k) {
+  switch (k) {
+    case CheckpointWhen::end: return "end";
+    case CheckpointWhen::none: return "none";
+  }
+  return "?";
+}
 const char* to_string(RegionKind k) {
   switch (k) {
     case RegionKind::annulus: return "annulus";
@@ -493,7 +500,14 @@ const std::vector<Section>& schema() {
     };
     out.push_back(wall_section(-1));
     for (int w = 0; w < num_walls; ++w) out.push_back(wall_section(w));
-    out.push_back({"output", {text("dir", SCENE_FIELD(output_dir))}});
+    out.push_back({"output",
+                   {
+                       text("dir", SCENE_FIELD(output_dir)),
+                       real("snapshot_interval", at_least(0.0), "s", SCENE_FIELD(snapshot_interval)),
+                       integer("snapshot_particles", between(0.0, 4294967295.0), SCENE_FIELD(snapshot_particles)),
+                       real("checkpoint_interval", at_least(0.0), "s", SCENE_FIELD(checkpoint_interval)),
+                       choice("checkpoint", {CheckpointWhen::end, CheckpointWhen::none}, SCENE_FIELD(checkpoint)),
+                   }});
     return out;
   }();
   return sections;

@@ -24,6 +24,7 @@ enum class IntegratorKind { exponential, euler };
 enum class DragKind { schiller_naumann, stokes, none };
 enum class GasKind { analytic, quiescent };
 enum class RegionKind { annulus, tube, cylinder };
+enum class CheckpointWhen { end, none };
 
 // [walls.<name>]: how a wall returns particles (PHYSICS.md 2). A preset (`model`) picks the
 // normal and tangential laws and the roughness; the other fields are the laws' parameters.
@@ -90,8 +91,12 @@ struct Scene {
   // [walls.<name>] per wall id; [walls.default] fills the ones not named
   std::array<WallSpec, num_walls> walls{};
 
-  // [output]
+  // [output] (not part of the scene's state: may change at a restart)
   std::string output_dir = "spoutflow-out";
+  double snapshot_interval = 0.0;        // s between HDF5 particle snapshots; 0: none
+  std::int64_t snapshot_particles = 0;   // particles per snapshot (the lowest ids); 0: all
+  double checkpoint_interval = 0.0;      // s between checkpoints; 0: none on the way
+  CheckpointWhen checkpoint = CheckpointWhen::end;   // a checkpoint at the end of the run
 
   std::int64_t total_steps() const;
 };
@@ -115,6 +120,7 @@ const char* to_string(IntegratorKind);
 const char* to_string(DragKind);
 const char* to_string(GasKind);
 const char* to_string(RegionKind);
+const char* to_string(CheckpointWhen);
 const char* to_string(NormalLaw);
 const char* to_string(TangentialLaw);
 

@@ -4,10 +4,13 @@
 #include "simulation.hpp"
 
 #include <cmath>
+#include <optional>
 
+#include "checkpoint.hpp"
 #include "impact_statistics.hpp"
 #include "progress.hpp"
 #include "scene_setup.hpp"
+#include "snapshot.hpp"
 #include "wall_clearance.hpp"
 #include "zone_statistics.hpp"
 
@@ -24,6 +27,60 @@ using Mem = Exec::memory_space;
 
 double fixed_mean(std::int64_t sum, std::int64_t n) { return n > 0 ? double(sum) * istat::unit / double(n) : 0.0; }
 
+// What a run accumulates on the host between steps (the device keeps the rest).
+struct LoopState {
+  std::int64_t step = 0;                 // last step done
+  __int128 zcount[num_zones] = {}, zsum[num_zones] = {}, zsum2[num_zones] = {};
+  std::int64_t total_active_samples = 0, samples = 0;
+  PushTally tally{};
+  double wall_seconds = 0.0;             // of the earlier parts of a restarted run (information only)
+};
+
+// Exact 128-bit sums as (low, high) 64-bit halves.
+template <class Archive>
+void io_int128(Archive& ar, const std::string& name, __int128* a, std::size_t n) {
+  std::vector<std::int64_t> halves(2 * n);
+  if constexpr (!Archive::loading)
+    for (std::size_t k = 0; k < n; ++k) {
+      halves[2 * k] = std::int64_t(std::uint64_t(a[k]));
+      halves[2 * k + 1] = std::int64_t(a[k] >> 64);
+    }
+  ar.io_array(name, halves.data(), halves.size());
+  if constexpr (Archive::loading)
+    for (std::size_t k = 0; k < n; ++k)
+      a[k] = (__int128(halves[2 * k + 1]) << 64) | __int128(std::uint64_t(halves[2 * k]));
+}
+
+// The whole state of a run, for checkpoints: saving and restoring both pass through here.
+template <class Archive, class Real, class Mem>
+void visit_state(Archive& ar, const ParticleStore<Real, Mem>& p, const ImpactRecorder<Mem>& recorder,
+                 const ZoneHistogram<Mem>& vz_hist, LoopState& st) {
+  ar.io_scalar("step", st.step);
+  ar.io("particles/x", p.x);
+  ar.io("particles/y", p.y);
+  ar.io("particles/z", p.z);
+  ar.io("particles/vx", p.vx);
+  ar.io("particles/vy", p.vy);
+  ar.io("particles/vz", p.vz);
+  ar.io("particles/d", p.d);
+  ar.io("particles/wx", p.wx);
+  ar.io("particles/wy", p.wy);
+  ar.io("particles/wz", p.wz);
+  ar.io("particles/id", p.id);
+  ar.io("particles/impacts", p.impacts);
+  ar.io("particles/status", p.status);
+  ar.io("particles/last_wall", p.last_wall);
+  ar.io("statistics/impacts", recorder.data);
+  ar.io("statistics/vz_histogram", vz_hist);
+  io_int128(ar, "statistics/zone_count", st.zcount, num_zones);
+  io_int128(ar, "statistics/zone_vz_sum", st.zsum, num_zones);
+  io_int128(ar, "statistics/zone_vz2_sum", st.zsum2, num_zones);
+  ar.io_scalar("statistics/active_samples", st.total_active_samples);
+  ar.io_scalar("statistics/samples", st.samples);
+  ar.io_array("statistics/tally", st.tally.v, tally::size);
+  ar.io_scalar("wall_seconds", st.wall_seconds);
+}
+
 template <class Real, class Drag, class Integrator, class Walls>
 RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, bool rotation) {
   compat::ScopedRegion region("spoutflow::run");
@@ -33,44 +90,82 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   PushParams<Real> prm = push_params<Real>(s);
 
   ParticleStore<Real> p(std::size_t(s.count), rotation);
-  const std::int64_t unplaced = inject_particles(exec, p, bed, injection_region(s), s.seed);
-  if (unplaced > 0) {
-    throw SceneError(s.source + ": injection.region = \"" + to_string(s.region) + "\": " + std::to_string(unplaced) +
-                     " of " + std::to_string(s.count) + " particles found no free spot in " +
-                     std::to_string(injection_attempts) + " tries; the region is almost all wall: enlarge it");
-  }
   const ImpactRecorder<Mem> recorder("spoutflow::impact_statistics");
   const ZoneHistogram<Mem> vz_hist("spoutflow::vz_histogram", num_zones, zstat::vz_bins);
-
+  LoopState st;
   const std::int64_t nsteps = s.total_steps();
+  const std::string state_text = scene_state_text(s);
+  if (!opts.restart_from.empty()) {
+    CheckpointReader in(opts.restart_from, state_text, SPOUTFLOW_VERSION);
+    visit_state(in, p, recorder, vz_hist, st);
+    if (st.step >= nsteps)
+      throw SceneError(s.source + ": the checkpoint " + opts.restart_from + " is at step " + std::to_string(st.step) +
+                       " (t = " + std::to_string(double(st.step) * s.dt) + " s) and the run ends at step " +
+                       std::to_string(nsteps) + ": give a longer --time or --steps to continue it");
+  } else {
+    const std::int64_t unplaced = inject_particles(exec, p, bed, injection_region(s), s.seed);
+    if (unplaced > 0) {
+      throw SceneError(s.source + ": injection.region = \"" + to_string(s.region) + "\": " + std::to_string(unplaced) +
+                       " of " + std::to_string(s.count) + " particles found no free spot in " +
+                       std::to_string(injection_attempts) + " tries; the region is almost all wall: enlarge it");
+    }
+  }
+
   const std::int64_t warm_steps = std::int64_t(std::ceil(s.warmup / s.dt - 1e-9));
   const std::int64_t every = std::max<std::int64_t>(1, std::llround(s.sample_interval / s.dt));
+  // Output cadences count from step 0, so a restarted run writes where the whole run would.
+  auto cadence = [&s](double interval) { return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / s.dt)) : 0; };
+  const std::int64_t snap_every = opts.write_outputs ? cadence(s.snapshot_interval) : 0;
+  const std::int64_t ckpt_every = opts.write_outputs ? cadence(s.checkpoint_interval) : 0;
+  const SpoutBed<double> bed_host(s.geometry);
+  std::optional<SnapshotSeries> snapshots;
+  if (snap_every > 0) snapshots.emplace(s.output_dir, st.step);
+  const std::string checkpoint_path = s.output_dir + "/checkpoint.h5";
+  auto write_checkpoint = [&] {
+    Kokkos::fence();
+    CheckpointWriter out(checkpoint_path, state_text, SPOUTFLOW_VERSION);
+    visit_state(out, p, recorder, vz_hist, st);
+    out.commit();
+  };
 
   RunResult res;
-  __int128 zcount[num_zones] = {}, zsum[num_zones] = {}, zsum2[num_zones] = {};
-  std::int64_t total_active_samples = 0;
-  PushTally tot{};
-  Progress progress(opts.quiet, opts.progress_every, double(nsteps) * s.dt, s.count);
+  res.restart_step = st.step;
+  const std::int64_t first = st.step + 1;
+  Progress progress(opts.quiet, opts.progress_every, double(nsteps) * s.dt, s.count, double(st.step) * s.dt);
   Kokkos::fence();
   Kokkos::Timer timer;
-  for (std::int64_t step = 1; step <= nsteps; ++step) {
+  for (std::int64_t step = first; step <= nsteps; ++step) {
     prm.step = std::uint64_t(step);
     const PushTally t = push_particles(exec, p, bed, gas, Drag{}, Integrator{}, walls, prm, recorder);
-    for (int k = 0; k < tally::size; ++k) tot.v[k] += t.v[k];
+    for (int k = 0; k < tally::size; ++k) st.tally.v[k] += t.v[k];
     if (step > warm_steps && (step - warm_steps) % every == 0) {
       const ZoneSample z = sample_zones(exec, p, bed, vz_hist);
       for (int k = 0; k < num_zones; ++k) {
-        zcount[k] += z.v[zstat::count + k];
-        zsum[k] += z.v[zstat::vz_sum + k];
-        zsum2[k] += z.v[zstat::vz2_sum + k];
-        total_active_samples += z.v[zstat::count + k];
+        st.zcount[k] += z.v[zstat::count + k];
+        st.zsum[k] += z.v[zstat::vz_sum + k];
+        st.zsum2[k] += z.v[zstat::vz2_sum + k];
+        st.total_active_samples += z.v[zstat::count + k];
       }
-      res.samples += 1;
+      st.samples += 1;
     }
-    progress.update(timer.seconds(), double(step) * s.dt, step, step == nsteps);
+    st.step = step;
+    if (snap_every > 0 && (step % snap_every == 0 || step == nsteps)) {
+      ParticleFrame f = particle_frame(p, bed_host, step, double(step) * s.dt);
+      if (s.snapshot_particles > 0) keep_lowest_ids(f, std::size_t(s.snapshot_particles));
+      snapshots->add(f);
+      res.snapshots += 1;
+    }
+    if (ckpt_every > 0 && step % ckpt_every == 0 && step < nsteps) write_checkpoint();
+    progress.update(timer.seconds(), double(step) * s.dt, step - first + 1, step == nsteps);
   }
   Kokkos::fence();
   res.wall_seconds = timer.seconds();
+  st.wall_seconds += res.wall_seconds;
+  if (opts.write_outputs && (s.checkpoint == CheckpointWhen::end || ckpt_every > 0)) {
+    write_checkpoint();
+    res.checkpoint = checkpoint_path;
+  }
+  const std::int64_t steps_here = nsteps - first + 1;
 
   res.scene = s.source;
   res.version = SPOUTFLOW_VERSION;
@@ -87,23 +182,24 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   res.steps = nsteps;
   res.dt = s.dt;
   res.simulated_time = double(nsteps) * s.dt;
-  res.particle_steps_per_second = res.wall_seconds > 0 ? double(nsteps) * double(s.count) / res.wall_seconds : 0.0;
+  res.particle_steps_per_second = res.wall_seconds > 0 ? double(steps_here) * double(s.count) / res.wall_seconds : 0.0;
   res.bytes_per_particle = ParticleStore<Real>::bytes_per_particle(rotation);
   res.warmup = double(warm_steps) * s.dt;
 
   const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vz_hist);
   const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), recorder.data);
+  res.samples = st.samples;
   for (int k = 0; k < num_zones; ++k) {
     ZoneResult& z = res.zones[k];
-    z.samples = std::int64_t(zcount[k]);
+    z.samples = std::int64_t(st.zcount[k]);
     if (z.samples > 0) {
-      const double n = double(zcount[k]);
-      z.mean_vz = double(zsum[k]) * zstat::vz_unit / n;
-      const double m2 = double(zsum2[k]) * zstat::vz2_unit / n;
+      const double n = double(st.zcount[k]);
+      z.mean_vz = double(st.zsum[k]) * zstat::vz_unit / n;
+      const double m2 = double(st.zsum2[k]) * zstat::vz2_unit / n;
       z.std_vz = std::sqrt(std::max(0.0, m2 - z.mean_vz * z.mean_vz));
       z.median_vz = histogram_median(&hist(k, 0), zstat::vz_bins, -zstat::vz_range - zstat::vz_bin, zstat::vz_bin);
     }
-    z.fraction = total_active_samples > 0 ? double(zcount[k]) / double(total_active_samples) : 0.0;
+    z.fraction = st.total_active_samples > 0 ? double(st.zcount[k]) / double(st.total_active_samples) : 0.0;
     const int row = num_walls + k;
     z.impacts = imp(row, istat::count);
     z.mean_e_n = fixed_mean(imp(row, istat::en_sum), z.impacts);
@@ -121,10 +217,10 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
     for (int b = 0; b < istat::angle_bins; ++b) wr.angle_hist.push_back(imp(w, istat::angle_hist + b));
     for (int b = 0; b < istat::speed_bins; ++b) wr.speed_hist.push_back(imp(w, istat::speed_hist + b));
   }
-  res.impacts = tot.v[tally::impacts];
-  res.errors = tot.v[tally::errors];
-  res.truncated_steps = tot.v[tally::truncated];
-  res.resting_contacts = tot.v[tally::resting];
+  res.impacts = st.tally.v[tally::impacts];
+  res.errors = st.tally.v[tally::errors];
+  res.truncated_steps = st.tally.v[tally::truncated];
+  res.resting_contacts = st.tally.v[tally::resting];
   res.active = s.count - res.errors;
   res.wall_violations = count_wall_violations(exec, p, bed);
   return res;

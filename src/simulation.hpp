@@ -46,14 +46,20 @@ struct RunResult {
   std::array<WallResult, 6> walls_by_id{};   // indexed by WallId
   std::int64_t active = 0, errors = 0, truncated_steps = 0, resting_contacts = 0, impacts = 0;
   std::int64_t wall_violations = 0;     // particles with phi < r at the end (must be 0)
+  std::int64_t restart_step = 0;        // step the run continued from (0: started fresh)
+  std::int64_t snapshots = 0;           // particle snapshots written by this run
+  std::string checkpoint;               // checkpoint written at the end ("" if none)
 };
 
 struct RunOptions {
   bool quiet = false;
   double progress_every = 2.0;   // s of wall-clock time between progress reports
+  bool write_outputs = false;    // snapshots and checkpoints into the scene's output folder
+  std::string restart_from;      // checkpoint to continue from ("" : start fresh)
 };
 
-// Throws SceneError for a scene that cannot run (memory, injection region).
+// Throws SceneError for a scene that cannot run (memory, injection region, a checkpoint at or
+// past the end), IoError for a checkpoint that is refused or an output that cannot be written.
 RunResult run_scene(const Scene& scene, const RunOptions& opts);
 
 }  // namespace spoutflow

@@ -197,10 +197,41 @@ std::string gas_xdmf(const std::vector<SnapshotRef>& frames, const GasFrame& gri
   return xdmf_document("gas", g.str());
 }
 
-SnapshotSeries::SnapshotSeries(std::string out_dir) : dir_(std::move(out_dir)) {
+SnapshotSeries::SnapshotSeries(std::string out_dir, std::int64_t resume_step) : dir_(std::move(out_dir)) {
   std::error_code ec;
   std::filesystem::create_directories(dir_ + "/snapshots", ec);
   if (ec) throw IoError(dir_ + "/snapshots: cannot create the snapshot folder: " + ec.message());
+  if (resume_step <= 0) return;
+  for (const auto& e : std::filesystem::directory_iterator(dir_ + "/snapshots")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("particles_", 0) != 0 || e.path().extension() != ".h5") continue;
+    const H5In in(e.path().string());
+    const std::int64_t step = in.attribute_int("step");
+    if (step <= resume_step)
+      particles_.push_back({step, in.attribute_double("time"), in.extent("particles/x"), "snapshots/" + name});
+  }
+  std::sort(particles_.begin(), particles_.end(), [](const SnapshotRef& a, const SnapshotRef& b) { return a.step < b.step; });
+}
+
+void keep_lowest_ids(ParticleFrame& f, std::size_t n) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (f.id[i] >= std::int64_t(n)) continue;
+    f.x[k] = f.x[i];
+    f.y[k] = f.y[i];
+    f.z[k] = f.z[i];
+    f.vx[k] = f.vx[i];
+    f.vy[k] = f.vy[i];
+    f.vz[k] = f.vz[i];
+    f.id[k] = f.id[i];
+    f.zone[k] = f.zone[i];
+    f.last_wall[k] = f.last_wall[i];
+    ++k;
+  }
+  for (auto* v : {&f.x, &f.y, &f.z, &f.vx, &f.vy, &f.vz}) v->resize(k);
+  f.id.resize(k);
+  f.zone.resize(k);
+  f.last_wall.resize(k);
 }
 
 std::string SnapshotSeries::add(const ParticleFrame& f) {

@@ -55,7 +55,9 @@ std::string gas_xdmf(const std::vector<SnapshotRef>& frames, const GasFrame& gri
 // Keeps the list of snapshots of a run and rewrites the XDMF files after each one.
 class SnapshotSeries {
  public:
-  explicit SnapshotSeries(std::string out_dir);
+  // A run restarted at step `resume_step` keeps the earlier snapshots up to that step in its
+  // index; a fresh run (0) starts a new index.
+  explicit SnapshotSeries(std::string out_dir, std::int64_t resume_step = 0);
   // Writes the frame and updates <out>/particles.xdmf; returns the file written.
   std::string add(const ParticleFrame& f);
   std::string add(const GasFrame& f);
@@ -66,6 +68,9 @@ class SnapshotSeries {
   std::vector<SnapshotRef> particles_, gas_;
   GasFrame gas_shape_;   // grid of the gas frames (the data are not kept)
 };
+
+// Keeps the particles with id < n (a fixed subset across the frames of a run).
+void keep_lowest_ids(ParticleFrame& f, std::size_t n);
 
 // Copies the particles from wherever they live and adds the zone of each.
 template <class Real, class Mem>

@@ -3,7 +3,7 @@ find_package(Catch2 REQUIRED)
 include(Catch)
 
 add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp test_impact_models.cpp
-               test_wall_models_push.cpp test_io.cpp)
+               test_wall_models_push.cpp test_io.cpp test_restart.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if("CUDA" IN_LIST Kokkos_DEVICES)
@@ -25,3 +25,16 @@ add_test(NAME cli.bad_particles COMMAND ${_cli} run ${PROJECT_SOURCE_DIR}/scenes
 set_tests_properties(cli.bad_particles PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.small_run COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${PROJECT_SOURCE_DIR}/scenes/wurster.toml
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-small -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_small_run.cmake)
+# The Debian python3 (with python3-h5py, -numpy, -matplotlib from the bootstrap), ahead of any
+# pyenv or virtualenv python on PATH that lacks those modules.
+if(EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME cli.restart COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${PROJECT_SOURCE_DIR}/scenes/wurster.toml
+           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-restart -DPYTHON=${Python3_EXECUTABLE}
+           -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf.py -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.cmake)
+else()
+  message(WARNING "spoutflow: no python3: the XDMF/restart CLI test (cli.restart) is not registered")
+endif()

@@ -1,0 +1,123 @@
+// test_restart.cpp: a run split in two (N/2 steps, checkpoint, restart, N/2 more) ends in the
+// same state, bit for bit, as the run in one piece; a restart past the end is refused.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "hdf5_file.hpp"
+#include "scene.hpp"
+#include "simulation.hpp"
+
+using namespace spoutflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+Scene small_flagship(const std::string& preset, const std::string& out) {
+  Scene s = load_scene(std::string(SPOUTFLOW_SOURCE_DIR) + "/scenes/wurster.toml");
+  s.count = 1500;
+  s.steps = 400;
+  s.warmup = 0.05;
+  s.sample_interval = 2e-3;
+  s.output_dir = out;
+  s.snapshot_interval = 0.05;
+  s.snapshot_particles = 200;
+  if (preset != "fixed") set_wall_model(s, preset);
+  validate_scene(s);
+  return s;
+}
+
+RunResult run(const Scene& s, const std::string& restart = "") {
+  RunOptions o;
+  o.quiet = true;
+  o.write_outputs = true;
+  o.restart_from = restart;
+  return run_scene(s, o);
+}
+
+// Every dataset of the two checkpoints but the wall-clock time, byte for byte.
+void require_same_state(const std::string& a, const std::string& b) {
+  const H5In ia(a), ib(b);
+  const std::string names = ia.attribute_string("spoutflow_datasets");
+  REQUIRE(names == ib.attribute_string("spoutflow_datasets"));
+  std::size_t checked = 0;
+  for (std::size_t at = 0; at < names.size();) {
+    std::size_t end = names.find(',', at);
+    if (end == std::string::npos) end = names.size();
+    const std::string n = names.substr(at, end - at);
+    at = end + 1;
+    if (n == "state/wall_seconds") continue;
+    INFO(n);
+    if (n.find("particles/id") != std::string::npos || n.find("particles/impacts") != std::string::npos) {
+      CHECK(ia.read<std::uint32_t>(n) == ib.read<std::uint32_t>(n));
+    } else if (n.find("particles/status") != std::string::npos || n.find("particles/last_wall") != std::string::npos) {
+      CHECK(ia.read<std::uint8_t>(n) == ib.read<std::uint8_t>(n));
+    } else if (n.find("state/particles/") == 0) {
+      CHECK(ia.read<double>(n) == ib.read<double>(n));
+    } else {
+      CHECK(ia.read<std::int64_t>(n) == ib.read<std::int64_t>(n));
+    }
+    ++checked;
+  }
+  CHECK(checked > 20);
+}
+
+}  // namespace
+
+TEST_CASE("A run split at a checkpoint equals the run in one piece, bit for bit", "[restart]") {
+  const std::string preset = GENERATE(std::string("fixed"), std::string("sommerfeld-huber"));
+  INFO("wall model " << preset);
+  const fs::path root = fs::temp_directory_path() / ("spoutflow-test-restart-" + preset);
+  fs::remove_all(root);
+  const std::string whole = (root / "whole").string(), split = (root / "split").string();
+
+  const RunResult one = run(small_flagship(preset, whole));
+  Scene first = small_flagship(preset, split);
+  first.steps = 200;
+  const RunResult half = run(first);
+  REQUIRE(half.steps == 200);
+  const RunResult two = run(small_flagship(preset, split), split + "/checkpoint.h5");
+  CHECK(two.restart_step == 200);
+
+  require_same_state(whole + "/checkpoint.h5", split + "/checkpoint.h5");
+  CHECK(one.impacts == two.impacts);
+  CHECK(one.impacts > 100);
+  CHECK(one.samples == two.samples);
+  for (int z = 0; z < 4; ++z) {
+    CHECK(one.zones[z].samples == two.zones[z].samples);
+    CHECK(one.zones[z].mean_vz == two.zones[z].mean_vz);
+    CHECK(one.zones[z].median_vz == two.zones[z].median_vz);
+    CHECK(one.zones[z].mean_e_n == two.zones[z].mean_e_n);
+  }
+  for (int w = 0; w < 6; ++w) CHECK(one.walls_by_id[w].angle_hist == two.walls_by_id[w].angle_hist);
+  // the restarted run wrote two frames; its index holds the first half's two as well
+  CHECK(two.snapshots == 2);
+  std::ifstream xdmf(split + "/particles.xdmf");
+  const std::string xml((std::istreambuf_iterator<char>(xdmf)), std::istreambuf_iterator<char>());
+  std::size_t frames = 0;
+  for (std::size_t at = xml.find("<Grid Name=\"particles_"); at != std::string::npos;
+       at = xml.find("<Grid Name=\"particles_", at + 1))
+    ++frames;
+  CHECK(frames == 4);
+  CHECK(fs::exists(split + "/snapshots/particles_000100.h5"));
+  CHECK(fs::exists(split + "/snapshots/particles_000400.h5"));
+}
+
+TEST_CASE("A restart at or past the end of the run is refused, naming the remedy", "[restart]") {
+  const fs::path root = fs::temp_directory_path() / "spoutflow-test-restart-end";
+  fs::remove_all(root);
+  Scene s = small_flagship("fixed", root.string());
+  s.steps = 50;
+  s.warmup = 0.01;
+  run(s);
+  try {
+    run(s, root.string() + "/checkpoint.h5");
+    FAIL("restart at the end was accepted");
+  } catch (const SceneError& e) {
+    CHECK(std::string(e.what()).find("is at step 50") != std::string::npos);
+    CHECK(std::string(e.what()).find("give a longer --time or --steps") != std::string::npos);
+  }
+}
