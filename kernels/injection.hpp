@@ -20,8 +20,8 @@ constexpr int injection_attempts = 64;   // rejection-sampling tries per particl
 
 // Returns the number of particles that found no free spot in `injection_attempts` tries (they are
 // left with status_error); a non-zero count means the region is (nearly) all wall.
-template <class Exec, class Real, class Mem>
-std::int64_t inject_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
+template <class Exec, class Real, class Mem, class Bed>
+std::int64_t inject_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& bed,
                               const InjectionRegion& reg, std::uint64_t seed) {
   const auto x = p.x, y = p.y, z = p.z, vx = p.vx, vy = p.vy, vz = p.vz, dia = p.d;
   const auto id = p.id, impacts = p.impacts;              // uint32 (one type per auto declaration)

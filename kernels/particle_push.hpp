@@ -52,9 +52,9 @@ using PushTally = IntArray<tally::size>;
 
 namespace push_detail {
 
-template <bool Rotation, class Exec, class Real, class Mem, class Drag, class Integrator, class Gas, class Walls,
-          class Recorder>
-PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed, const Gas& gas,
+template <bool Rotation, class Exec, class Real, class Mem, class Drag, class Integrator, class Bed, class Gas,
+          class Walls, class Recorder>
+PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& bed, const Gas& gas,
                const Drag& drag, const Walls& walls, const Recorder& rec, const PushParams<Real>& prm) {
   static_assert(Kokkos::SpaceAccessibility<Exec, Mem>::accessible, "particles must live where they are pushed");
   using Segment = typename Integrator::template segment<Real>;
@@ -182,10 +182,10 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutB
 
 // One time step for all particles. Spin is tracked only when the particles carry it (a wall
 // model with friction is in the scene) and the wall type can change it; otherwise the kernel
-// is instantiated without a single spin operation.
-template <class Exec, class Real, class Mem, class Drag, class Integrator, class Gas, class Walls,
+// is instantiated without a single spin operation. Bed: SpoutBed (analytic SDF) or BakedBed.
+template <class Exec, class Real, class Mem, class Drag, class Integrator, class Bed, class Gas, class Walls,
           class Recorder = NoImpactRecorder>
-PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
+PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& bed,
                          const Gas& gas, const Drag& drag, const Integrator& /*integrator*/, const Walls& walls,
                          const PushParams<Real>& prm, const Recorder& rec = Recorder()) {
   if constexpr (Walls::can_spin) {

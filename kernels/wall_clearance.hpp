@@ -7,8 +7,8 @@
 
 namespace spoutflow {
 
-template <class Exec, class Real, class Mem>
-std::int64_t count_wall_violations(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed) {
+template <class Exec, class Real, class Mem, class Bed>
+std::int64_t count_wall_violations(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& bed) {
   const auto x = p.x, y = p.y, z = p.z, d = p.d;
   const auto status = p.status;
   std::int64_t bad = 0;
