@@ -77,7 +77,24 @@ struct EulerSegment {
   }
 };
 
-struct IntegratorExponential { template <class Real> using segment = ExponentialSegment<Real>; static constexpr const char* name = "exponential"; };
-struct IntegratorEuler { template <class Real> using segment = EulerSegment<Real>; static constexpr const char* name = "euler"; };
+// An integrator is a segment type and whether the gas is sampled at the start of the step
+// (first order in the gas-velocity variation along the path) or at the midpoint predicted by a
+// first segment (second order: the exponential midpoint rule, one more gas sample and drag
+// evaluation per particle-step). Wall impacts restart segments with the step's u and lambda.
+struct IntegratorExponential {
+  template <class Real> using segment = ExponentialSegment<Real>;
+  static constexpr const char* name = "exponential";
+  static constexpr bool midpoint = false;
+};
+struct IntegratorEuler {
+  template <class Real> using segment = EulerSegment<Real>;
+  static constexpr const char* name = "euler";
+  static constexpr bool midpoint = false;
+};
+struct IntegratorExponentialMidpoint {
+  template <class Real> using segment = ExponentialSegment<Real>;
+  static constexpr const char* name = "exponential-midpoint";
+  static constexpr bool midpoint = true;
+};
 
 }  // namespace spoutflow

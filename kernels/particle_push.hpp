@@ -71,9 +71,16 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
     const Real d = dia(i), r = Real(0.5) * d;
     Vec3<Real> xs{x(i), y(i), z(i)};
     Vec3<Real> v{vx(i), vy(i), vz(i)};
-    const Vec3<Real> u = gas.velocity(xs);
+    Vec3<Real> u = gas.velocity(xs);
     const Real inv_tau_p = mu18 / (P.particle_density * d * d);
-    const Real lambda = drag.rate(norm(u - v), d, inv_tau_p, P.fluid);
+    Real lambda = drag.rate(norm(u - v), d, inv_tau_p, P.fluid);
+    if constexpr (Integrator::midpoint) {
+      // exponential midpoint: gas and drag rate where the first-order segment is at dt/2
+      const Segment half(xs, v, u, P.accel, lambda);
+      const Vec3<Real> xm = half.position(Real(0.5) * P.dt);
+      u = gas.velocity(xm);
+      lambda = drag.rate(norm(u - half.velocity(Real(0.5) * P.dt)), d, inv_tau_p, P.fluid);
+    }
     // Spin relaxes by the Stokes torque T = pi mu d^3 (Omega_f - omega) (PHYSICS 3, low Re_r),
     // i.e. at the rate (10/3)/tau_p; the analytic fields carry no vorticity (Omega_f = 0).
     Vec3<Real> w{Real(0), Real(0), Real(0)};

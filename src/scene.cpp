@@ -50,6 +50,7 @@ const char* to_string(IntegratorKind k) {
   switch (k) {
     case IntegratorKind::exponential: return "exponential";
     case IntegratorKind::euler: return "euler";
+    case IntegratorKind::exponential_midpoint: return "exponential-midpoint";
   }
   return "?";
 }
@@ -453,7 +454,8 @@ const std::vector<Section>& schema() {
              real("duration", above(0.0).upto(1e6), "s", SCENE_FIELD(duration)),
              integer("steps", at_least(0), SCENE_FIELD(steps)),
              choice("precision", {Precision::float32, Precision::float64}, SCENE_FIELD(precision)),
-             choice("integrator", {IntegratorKind::exponential, IntegratorKind::euler}, SCENE_FIELD(integrator)),
+             choice("integrator", {IntegratorKind::exponential, IntegratorKind::exponential_midpoint, IntegratorKind::euler},
+                    SCENE_FIELD(integrator)),
              real("warmup", at_least(0.0), "s", SCENE_FIELD(warmup)),
              real("sample_interval", above(0.0), "s", SCENE_FIELD(sample_interval)),
          }},

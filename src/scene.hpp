@@ -20,7 +20,7 @@ class SceneError : public std::runtime_error {
 };
 
 enum class Precision { float32, float64 };
-enum class IntegratorKind { exponential, euler };
+enum class IntegratorKind { exponential, euler, exponential_midpoint };
 enum class DragKind { schiller_naumann, stokes, none };
 enum class GasKind { analytic, quiescent };
 enum class RegionKind { annulus, tube, cylinder };

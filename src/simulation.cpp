@@ -238,6 +238,7 @@ template <class Real, class Drag>
 RunResult pick_integrator(const Scene& s, const RunOptions& o) {
   switch (s.integrator) {
     case IntegratorKind::euler: return pick_walls<Real, Drag, IntegratorEuler>(s, o);
+    case IntegratorKind::exponential_midpoint: return pick_walls<Real, Drag, IntegratorExponentialMidpoint>(s, o);
     case IntegratorKind::exponential: break;
   }
   return pick_walls<Real, Drag, IntegratorExponential>(s, o);

@@ -131,6 +131,40 @@ TEST_CASE("explicit Euler converges to the exact solution at first order", "[pus
   CHECK(err[2] / v_exact < 5e-3);   // small-dt Euler agrees with the exact (and exponential) answer
 }
 
+// A gas whose velocity grows linearly with height, u_z = k z: with Stokes drag and no gravity
+// z'' + lambda z' - lambda k z = 0, solved exactly by exponentials (independent of the code).
+struct LinearGas {
+  double k;
+  KOKKOS_INLINE_FUNCTION Vec3<double> velocity(const Vec3<double>& p) const { return {0.0, 0.0, k * p.z}; }
+};
+
+TEST_CASE("gas varying along the path: start-of-step sampling is first order, the midpoint rule second",
+          "[push][integrator]") {
+  const double d = 100e-6, rho_p = 2500;
+  const double lambda = 18 * mu_air / (rho_p * d * d), k = 20.0;   // 1/s
+  const double z0 = 1.0, t_end = 0.1;
+  const double disc = std::sqrt(lambda * lambda + 4 * lambda * k);
+  const double r1 = 0.5 * (-lambda + disc), r2 = 0.5 * (-lambda - disc);
+  // z(0) = z0, z'(0) = 0
+  const double A = -r2 * z0 / (r1 - r2), B = r1 * z0 / (r1 - r2);
+  const double z_exact = A * std::exp(r1 * t_end) + B * std::exp(r2 * t_end);
+  const SpoutBed<double> bed(tall_bed(1e6));
+  const LinearGas gas{k};
+  auto error = [&](auto integrator, int steps) {
+    using I = decltype(integrator);
+    const auto prm = params<double>(t_end / steps, {0, 0, 0}, rho_p);
+    const auto out = run_steps<double, DragStokes, I>({{{0.05, 0, z0}, {0, 0, 0}, d}}, bed, gas,
+                                                      uniform_walls<double>(1, 1), prm, steps);
+    return std::abs(out.p[0].x.z - z_exact) / z_exact;
+  };
+  const double e1 = error(IntegratorExponential{}, 40), e2 = error(IntegratorExponential{}, 80);
+  const double m1 = error(IntegratorExponentialMidpoint{}, 40), m2 = error(IntegratorExponentialMidpoint{}, 80);
+  INFO("exponential " << e1 << " -> " << e2 << ", midpoint " << m1 << " -> " << m2);
+  CHECK(std::log2(e1 / e2) == Approx(1.0).margin(0.1));
+  CHECK(std::log2(m1 / m2) == Approx(2.0).margin(0.15));
+  CHECK(m2 < 0.1 * e2);
+}
+
 TEST_CASE("tau_p/dt = 1e-6: the exponential update relaxes to the gas, explicit Euler is caught by the watchdog",
           "[push][integrator][extreme]") {
   // d = 0.1 um glass: tau_p = 7.7e-8 s; dt = 0.077 s gives tau_p / dt = 1e-6.
