@@ -19,14 +19,14 @@ namespace sdf_detail {
 // direction is undefined; any unit vector serves (only reached by points far from walls
 // whose nearest feature is radial, where the normal is not used).
 template <class Real>
-KOKKOS_INLINE_FUNCTION Vec3<Real> meridian_to_3d(const Vec3<Real>& p, Real r, Real gr, Real gz) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3<Real> meridian_to_3d(const Vec3<Real>& p, Real r, Real gr, Real gz) {
   if (r > Real(0)) return {gr * p.x / r, gr * p.y / r, gz};
   return {gr, Real(0), gz};
 }
 // Gradient and signed distance of an axis-aligned 2-D box given q = |p - c| - h per axis,
 // with sign factors sr, sz restoring the quadrant. Exact (Quilez' box SDF), with its gradient.
 template <class Real>
-KOKKOS_INLINE_FUNCTION void box2d(Real qr, Real qz, Real sr, Real sz, Real& phi, Real& gr, Real& gz,
+KOKKOS_FORCEINLINE_FUNCTION void box2d(Real qr, Real qz, Real sr, Real sz, Real& phi, Real& gr, Real& gz,
                                   bool& radial) {
   if (qr > Real(0) || qz > Real(0)) {
     const Real ar = kmath::max(qr, Real(0)), az = kmath::max(qz, Real(0));
@@ -46,7 +46,7 @@ KOKKOS_INLINE_FUNCTION void box2d(Real qr, Real qz, Real sr, Real sz, Real& phi,
 template <class Real>
 struct HalfSpace {
   Vec3<Real> p0, n;
-  KOKKOS_INLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const { return {dot(p - p0, n), n, 0}; }
+  KOKKOS_FORCEINLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const { return {dot(p - p0, n), n, 0}; }
 };
 
 // Solid cylinder about the z axis: r <= radius, z0 <= z <= z1. Faces: 0 side, 1 bottom, 2 top.
@@ -54,7 +54,7 @@ template <class Real>
 struct SolidCylinder {
   Real radius, z0, z1;
   enum { side = 0, bottom = 1, top = 2 };
-  KOKKOS_INLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const {
+  KOKKOS_FORCEINLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const {
     const Real r = kmath::sqrt(p.x * p.x + p.y * p.y);
     const Real zc = Real(0.5) * (z0 + z1), hz = Real(0.5) * (z1 - z0);
     const Real sz = p.z >= zc ? Real(1) : Real(-1);
@@ -71,7 +71,7 @@ template <class Real>
 struct TubeWall {
   Real r_in, r_out, z0, z1;
   enum { inner = 0, outer = 1, bottom_rim = 2, top_rim = 3 };
-  KOKKOS_INLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const {
+  KOKKOS_FORCEINLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const {
     const Real r = kmath::sqrt(p.x * p.x + p.y * p.y);
     const Real rc = Real(0.5) * (r_in + r_out), hr = Real(0.5) * (r_out - r_in);
     const Real zc = Real(0.5) * (z0 + z1), hz = Real(0.5) * (z1 - z0);
@@ -91,7 +91,7 @@ template <class Real>
 struct CappedCone {
   Real r0, z0, r1, z1;
   enum { side = 0, bottom = 1, top = 2 };
-  KOKKOS_INLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const {
+  KOKKOS_FORCEINLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const {
     const Real r = kmath::sqrt(p.x * p.x + p.y * p.y);
     const Real h = Real(0.5) * (z1 - z0);
     const Real y = p.z - Real(0.5) * (z0 + z1);     // axial coordinate about the mid-plane

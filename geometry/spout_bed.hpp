@@ -71,7 +71,7 @@ struct SpoutBed {
   }
 
   // phi (> 0 in the gas), unit normal into the gas, wall id of the nearest wall.
-  KOKKOS_INLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const {
+  KOKKOS_FORCEINLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const {
     constexpr int vessel_walls[3] = {wall_vessel, wall_distributor, wall_top};
     constexpr int tube_walls[4] = {wall_tube_inner, wall_tube_outer, wall_tube_rims, wall_tube_rims};
     SdfHit<Real> container = with_wall(vessel.query(p), vessel_walls);
@@ -79,7 +79,7 @@ struct SpoutBed {
     const SdfHit<Real> gas_as_solid = csg_subtraction(container, with_wall(tube.query(p), tube_walls));
     return csg_complement(gas_as_solid);
   }
-  KOKKOS_INLINE_FUNCTION Real phi(const Vec3<Real>& p) const { return query(p).phi; }
+  KOKKOS_FORCEINLINE_FUNCTION Real phi(const Vec3<Real>& p) const { return query(p).phi; }
 
   KOKKOS_INLINE_FUNCTION int zone(const Vec3<Real>& p) const {
     if (p.z > tube.z1) return zone_fountain;

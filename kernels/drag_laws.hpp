@@ -37,9 +37,11 @@ struct DragStokes {
 struct DragSchillerNaumann {
   static constexpr const char* name = "schiller-naumann";
   static constexpr bool has_fluid = true;
+  // Re^0.687 as exp(0.687 ln Re): a third of pow's instructions (it is a sixth of a push step),
+  // the same value to a few ulp; Re = 0 gives exp(-inf) = 0.
   template <class Real>
   KOKKOS_INLINE_FUNCTION static Real f(Real re) {
-    return re <= Real(1000) ? Real(1) + Real(0.15) * kmath::pow(re, Real(0.687)) : Real(0.44 / 24.0) * re;
+    return re <= Real(1000) ? Real(1) + Real(0.15) * kmath::exp(Real(0.687) * kmath::log(re)) : Real(0.44 / 24.0) * re;
   }
   template <class Real>
   KOKKOS_INLINE_FUNCTION Real rate(Real slip, Real d, Real inv_tau_p, const Fluid<Real>& g) const {

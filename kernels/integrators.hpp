@@ -45,8 +45,16 @@ struct ExponentialSegment {
     phi12(lambda * t, p1, p2);
     return v0 + D * (t * p1);
   }
+  // Position and velocity at t = T from one evaluation of phi1, phi2.
+  KOKKOS_INLINE_FUNCTION void end_state(Real T, Vec3<Real>& x, Vec3<Real>& v) const {
+    Real p1, p2;
+    phi12(lambda * T, p1, p2);
+    x = x0 + v0 * T + D * (T * T * p2);
+    v = v0 + D * (T * p1);
+  }
   // Largest speed on [0, T]: v(t) = v0 + c(t) D with c increasing, so |v| peaks at an end.
-  KOKKOS_INLINE_FUNCTION Real max_speed(Real T) const { return kmath::max(norm(v0), norm(velocity(T))); }
+  KOKKOS_INLINE_FUNCTION Real max_speed(Real T) const { return max_speed_to(velocity(T)); }
+  KOKKOS_INLINE_FUNCTION Real max_speed_to(const Vec3<Real>& v_end) const { return kmath::max(norm(v0), norm(v_end)); }
   KOKKOS_INLINE_FUNCTION Real normal_forcing(const Vec3<Real>& n) const { return dot(D, n); }
   // Resting or sliding contact: the wall takes the normal part of the forcing and velocity.
   KOKKOS_INLINE_FUNCTION void constrain(const Vec3<Real>& n) {
@@ -68,7 +76,12 @@ struct EulerSegment {
       : x0(x), v0(v), A(lam * (u - v) + a) {}
   KOKKOS_INLINE_FUNCTION Vec3<Real> position(Real t) const { return x0 + v0 * t; }
   KOKKOS_INLINE_FUNCTION Vec3<Real> velocity(Real t) const { return v0 + A * t; }
+  KOKKOS_INLINE_FUNCTION void end_state(Real T, Vec3<Real>& x, Vec3<Real>& v) const {
+    x = position(T);
+    v = velocity(T);
+  }
   KOKKOS_INLINE_FUNCTION Real max_speed(Real) const { return norm(v0); }   // the path moves at v0
+  KOKKOS_INLINE_FUNCTION Real max_speed_to(const Vec3<Real>&) const { return norm(v0); }
   KOKKOS_INLINE_FUNCTION Real normal_forcing(const Vec3<Real>& n) const { return dot(A, n); }
   KOKKOS_INLINE_FUNCTION void constrain(const Vec3<Real>& n) {
     v0 -= n * dot(v0, n);

@@ -10,6 +10,9 @@
 // A bounded number of impacts and trace steps per particle-step keeps the loop finite; a
 // particle out of budget stays at its last safe point (counted as `truncated`). Every position
 // stored satisfies phi(x) >= r, evaluated with the same Real the kernel uses.
+// Each particle carries a lower bound of its clearance; while it exceeds the farthest the
+// particle can move in a step, the step is taken without evaluating the SDF at all (free flight
+// far from walls, most of the draft tube and fountain).
 #pragma once
 #include <cstdint>
 #include "counter_rng.hpp"
@@ -62,6 +65,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
   const auto wx = p.wx, wy = p.wy, wz = p.wz;
   const auto id = p.id, impacts = p.impacts;              // uint32 (one type per auto declaration)
   const auto status = p.status, last_wall = p.last_wall;  // uint8
+  const auto clearance = p.clearance;
   const PushParams<Real> P = prm;
   const Real mu18 = Real(18) * prm.fluid.viscosity;   // 1/tau_p = 18 mu / (rho_p d^2)
 
@@ -93,78 +97,91 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
     Segment seg(xs, v, u, P.accel, lambda);
     Real remaining = P.dt;   // length of the current segment
     Real ts = 0;             // time reached on it
-    Real g = bed.phi(xs) - r;
-    if (!(g >= Real(0))) {   // never expected (injection and every step keep phi >= r): refuse, don't guess
-      status(i) = status_error;
-      t.v[tally::errors] += 1;
-      return;
+    Vec3<Real> xend, vend;
+    seg.end_state(remaining, xend, vend);
+    Real vmax = seg.max_speed_to(vend);
+    // Free flight: phi is 1-Lipschitz, so a particle whose clearance bound exceeds the farthest
+    // it can move this step (vmax dt) meets no wall; its new bound is the old one less that.
+    const Real bound = Real(clearance(i)), reach = vmax * remaining;
+    Real t_end = remaining, g_end;   // g_end: lower bound of phi - r at the end position
+    if (bound > reach) {
+      xs = xend;
+      g_end = bound - reach;
+    } else {
+      Real g = bed.phi(xs) - r;
+      if (!(g >= Real(0))) {   // never expected (injection and every step keep phi >= r): refuse, don't guess
+        status(i) = status_error;
+        t.v[tally::errors] += 1;
+        return;
+      }
+      const Real tol = P.contact_tol * r;
+      const Real min_adv = P.min_advance * r;
+      if (g <= tol) {
+        // Already in contact (left there by the previous step): a particle resting or sliding on
+        // the wall continues on it without re-detecting the contact by bisection.
+        const SdfHit<Real> hit = bed.query(xs);
+        const Real vn = dot(v, hit.n), fn = seg.normal_forcing(hit.n);
+        if (fn < Real(0) && vn <= Real(0) && vn * vn <= Real(-2) * fn * tol) {
+          seg.constrain(hit.n);
+          t.v[tally::resting] += 1;
+          vmax = seg.max_speed(remaining);
+        }
+      }
+      int n_impacts = 0, n_trace = 0;
+      bool truncated = false;
+      while (ts < remaining) {
+        if (++n_trace > P.max_trace) { truncated = true; break; }
+        const Real adv = vmax > Real(0) ? kmath::max(g, min_adv) / vmax : remaining;
+        const Real t1 = kmath::min(ts + adv, remaining);
+        const Vec3<Real> x1 = seg.position(t1);
+        const Real g1 = bed.phi(x1) - r;
+        if (g1 >= Real(0)) { ts = t1; xs = x1; g = g1; continue; }
+        // Contact inside (ts, t1): bisect, keeping the side with clearance.
+        Real ta = ts, tb = t1;
+        for (int k = 0; k < 64 && (tb - ta) * vmax > tol; ++k) {
+          const Real tm = Real(0.5) * (ta + tb);
+          const Vec3<Real> xm = seg.position(tm);
+          const Real gm = bed.phi(xm) - r;
+          if (gm >= Real(0)) { ta = tm; xs = xm; g = gm; } else { tb = tm; }
+        }
+        // The wall being entered is the one nearest the point just past the contact: at a corner
+        // the nearest wall at the safe point may be the other one (the one the particle rests on).
+        const SdfHit<Real> hit = bed.query(seg.position(tb));
+        const Vec3<Real> va = seg.velocity(ta);
+        const Real vn = dot(va, hit.n);
+        if (Rotation) w = w * kmath::exp(-spin_rate * ta);
+        remaining -= ta;
+        ts = Real(0);
+        // A contact whose normal speed could not lift the particle above the contact tolerance
+        // against the normal forcing is resting or sliding, not an impact (no Zeno bouncing).
+        const Real fn = dot(lambda * (u - va) + P.accel, hit.n);   // normal forcing, same ODE for every integrator
+        const bool resting_in = vn >= Real(0) || (fn < Real(0) && vn * vn <= Real(-2) * fn * tol);
+        Vec3<Real> vnew = va;
+        if (!resting_in) {
+          const CounterRng rng(P.seed, id(i), P.step, /*stream: walls*/ 2);
+          const ImpactOutcome<Real> out = walls.impact(va, w, hit.n, hit.face, r, rng, std::uint64_t(64 * n_impacts));
+          vnew = out.v;
+          if (Rotation) w = out.omega;
+          rec.record(hit.face, bed.zone(xs), -vn, out.theta, out.e_n, out.e_t);
+          t.v[tally::impacts] += 1;
+          impacts(i) += 1;
+          last_wall(i) = std::uint8_t(hit.face);
+        }
+        seg = Segment(xs, vnew, u, P.accel, lambda);
+        const Real vn_out = dot(vnew, hit.n);
+        const Real fn_out = seg.normal_forcing(hit.n);
+        if (resting_in || (fn_out < Real(0) && vn_out * vn_out <= Real(-2) * fn_out * tol)) {
+          seg.constrain(hit.n);
+          t.v[tally::resting] += 1;
+        }
+        vmax = seg.max_speed(remaining);
+        if (++n_impacts > P.max_impacts) { truncated = true; break; }
+      }
+      t_end = truncated ? ts : remaining;
+      vend = seg.velocity(t_end);
+      g_end = g;   // evaluated at xs
+      if (truncated) t.v[tally::truncated] += 1;
     }
-    const Real tol = P.contact_tol * r;
-    const Real min_adv = P.min_advance * r;
-    if (g <= tol) {
-      // Already in contact (left there by the previous step): a particle resting or sliding on
-      // the wall continues on it without re-detecting the contact by bisection.
-      const SdfHit<Real> hit = bed.query(xs);
-      const Real vn = dot(v, hit.n), fn = seg.normal_forcing(hit.n);
-      if (fn < Real(0) && vn <= Real(0) && vn * vn <= Real(-2) * fn * tol) {
-        seg.constrain(hit.n);
-        t.v[tally::resting] += 1;
-      }
-    }
-    Real vmax = seg.max_speed(remaining);
-    int n_impacts = 0, n_trace = 0;
-    bool truncated = false;
-    while (ts < remaining) {
-      if (++n_trace > P.max_trace) { truncated = true; break; }
-      const Real adv = vmax > Real(0) ? kmath::max(g, min_adv) / vmax : remaining;
-      const Real t1 = kmath::min(ts + adv, remaining);
-      const Vec3<Real> x1 = seg.position(t1);
-      const Real g1 = bed.phi(x1) - r;
-      if (g1 >= Real(0)) { ts = t1; xs = x1; g = g1; continue; }
-      // Contact inside (ts, t1): bisect, keeping the side with clearance.
-      Real ta = ts, tb = t1;
-      for (int k = 0; k < 64 && (tb - ta) * vmax > tol; ++k) {
-        const Real tm = Real(0.5) * (ta + tb);
-        const Vec3<Real> xm = seg.position(tm);
-        const Real gm = bed.phi(xm) - r;
-        if (gm >= Real(0)) { ta = tm; xs = xm; g = gm; } else { tb = tm; }
-      }
-      // The wall being entered is the one nearest the point just past the contact: at a corner
-      // the nearest wall at the safe point may be the other one (the one the particle rests on).
-      const SdfHit<Real> hit = bed.query(seg.position(tb));
-      const Vec3<Real> va = seg.velocity(ta);
-      const Real vn = dot(va, hit.n);
-      if (Rotation) w = w * kmath::exp(-spin_rate * ta);
-      remaining -= ta;
-      ts = Real(0);
-      // A contact whose normal speed could not lift the particle above the contact tolerance
-      // against the normal forcing is resting or sliding, not an impact (no Zeno bouncing).
-      const Real fn = dot(lambda * (u - va) + P.accel, hit.n);   // normal forcing, same ODE for every integrator
-      const bool resting_in = vn >= Real(0) || (fn < Real(0) && vn * vn <= Real(-2) * fn * tol);
-      Vec3<Real> vnew = va;
-      if (!resting_in) {
-        const CounterRng rng(P.seed, id(i), P.step, /*stream: walls*/ 2);
-        const ImpactOutcome<Real> out = walls.impact(va, w, hit.n, hit.face, r, rng, std::uint64_t(64 * n_impacts));
-        vnew = out.v;
-        if (Rotation) w = out.omega;
-        rec.record(hit.face, bed.zone(xs), -vn, out.theta, out.e_n, out.e_t);
-        t.v[tally::impacts] += 1;
-        impacts(i) += 1;
-        last_wall(i) = std::uint8_t(hit.face);
-      }
-      seg = Segment(xs, vnew, u, P.accel, lambda);
-      const Real vn_out = dot(vnew, hit.n);
-      const Real fn_out = seg.normal_forcing(hit.n);
-      if (resting_in || (fn_out < Real(0) && vn_out * vn_out <= Real(-2) * fn_out * tol)) {
-        seg.constrain(hit.n);
-        t.v[tally::resting] += 1;
-      }
-      vmax = seg.max_speed(remaining);
-      if (++n_impacts > P.max_impacts) { truncated = true; break; }
-    }
-    const Real t_end = truncated ? ts : remaining;
-    const Vec3<Real> vend = seg.velocity(t_end);
-    if (truncated) t.v[tally::truncated] += 1;
     // The watchdog (RELIABILITY 4): a non-finite or unphysically fast particle (an unstable
     // explicit update) is frozen at its last finite state and counted; it never feeds NaN to stats.
     if (!(dot(vend, vend) <= P.max_speed * P.max_speed) ||
@@ -175,6 +192,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
     }
     x(i) = xs.x; y(i) = xs.y; z(i) = xs.z;
     vx(i) = vend.x; vy(i) = vend.y; vz(i) = vend.z;
+    clearance(i) = g_end > Real(0) ? float(g_end) * (1.0f - 1e-6f) : 0.0f;   // rounded down: still a bound
     if (Rotation) {
       w = w * kmath::exp(-spin_rate * t_end);
       wx(i) = w.x; wy(i) = w.y; wz(i) = w.z;

@@ -19,17 +19,20 @@ struct ParticleStore {
   Kokkos::View<std::uint32_t*, MemSpace> impacts;   // wall impacts so far
   Kokkos::View<std::uint8_t*, MemSpace> status;     // ParticleStatus
   Kokkos::View<std::uint8_t*, MemSpace> last_wall;  // WallId of the last impact, 255 if none
+  // A lower bound of the wall clearance phi - r at the particle's position (m, 0: unknown), so
+  // that a step that cannot reach a wall needs no SDF evaluation at all (particle_push.hpp).
+  Kokkos::View<float*, MemSpace> clearance;
 
   ParticleStore() = default;
   explicit ParticleStore(std::size_t n, bool rotation = false)
       : x("x", n), y("y", n), z("z", n), vx("vx", n), vy("vy", n), vz("vz", n), d("d", n),
         wx("wx", rotation ? n : 0), wy("wy", rotation ? n : 0), wz("wz", rotation ? n : 0),
-        id("id", n), impacts("impacts", n), status("status", n), last_wall("last_wall", n) {}
+        id("id", n), impacts("impacts", n), status("status", n), last_wall("last_wall", n), clearance("clearance", n) {}
 
   std::size_t size() const { return x.extent(0); }
   bool has_rotation() const { return wx.extent(0) == x.extent(0) && x.extent(0) > 0; }
   static constexpr std::size_t bytes_per_particle(bool rotation = false) {
-    return (rotation ? 10 : 7) * sizeof(Real) + 2 * sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t);
+    return (rotation ? 10 : 7) * sizeof(Real) + 2 * sizeof(std::uint32_t) + sizeof(float) + 2 * sizeof(std::uint8_t);
   }
 };
 

@@ -70,6 +70,7 @@ void visit_state(Archive& ar, const ParticleStore<Real, Mem>& p, const ImpactRec
   ar.io("particles/impacts", p.impacts);
   ar.io("particles/status", p.status);
   ar.io("particles/last_wall", p.last_wall);
+  ar.io("particles/clearance", p.clearance);
   ar.io("statistics/impacts", recorder.data);
   ar.io("statistics/vz_histogram", vz_hist);
   io_int128(ar, "statistics/zone_count", st.zcount, num_zones);

@@ -35,6 +35,7 @@ void load(const ParticleStore<Real, Mem>& p, const std::vector<HostParticle<Real
   Kokkos::deep_copy(p.vx, vx); Kokkos::deep_copy(p.vy, vy); Kokkos::deep_copy(p.vz, vz);
   Kokkos::deep_copy(p.d, d); Kokkos::deep_copy(p.status, st); Kokkos::deep_copy(p.last_wall, lw);
   Kokkos::deep_copy(p.impacts, 0u);
+  Kokkos::deep_copy(p.clearance, 0.0f);   // positions were set from outside: no clearance known
 }
 
 template <class Real>

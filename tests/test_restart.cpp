@@ -55,6 +55,8 @@ void require_same_state(const std::string& a, const std::string& b) {
       CHECK(ia.read<std::uint32_t>(n) == ib.read<std::uint32_t>(n));
     } else if (n.find("particles/status") != std::string::npos || n.find("particles/last_wall") != std::string::npos) {
       CHECK(ia.read<std::uint8_t>(n) == ib.read<std::uint8_t>(n));
+    } else if (n.find("particles/clearance") != std::string::npos) {
+      CHECK(ia.read<float>(n) == ib.read<float>(n));
     } else if (n.find("state/particles/") == 0) {
       CHECK(ia.read<double>(n) == ib.read<double>(n));
     } else {
