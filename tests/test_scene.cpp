@@ -320,7 +320,7 @@ TEST_CASE("bad scenes are rejected with file:line, key and what is allowed", "[s
       {"dt = 0", "[run]\ndt = 0\n", {"bad.toml:2:1: run.dt = 0: must be >= 1e-09 and <= 1 (s)"}},
       {"dt = inf", "[run]\ndt = inf\n", {"bad.toml:2:1: run.dt = inf: must be a finite number (s)"}},
       {"unknown integrator", "[run]\nintegrator = \"rk9\"\n",
-       {"bad.toml:2:1: run.integrator = \"rk9\": must be one of \"exponential\", \"euler\""}},
+       {"bad.toml:2:1: run.integrator = \"rk9\": must be one of \"exponential\", \"exponential-midpoint\", \"euler\""}},
       {"unknown precision", "[run]\nprecision = \"half\"\n",
        {"bad.toml:2:1: run.precision = \"half\": must be one of \"float\", \"double\""}},
       {"number for a choice", "[particles]\ndrag = 1\n",
@@ -444,7 +444,7 @@ TEST_CASE("validate_scene re-checks a scene after overrides", "[scene]") {
   s.walls[wall_distributor].e_n = 0.9;
   s.integrator = static_cast<IntegratorKind>(7);
   CHECK_THAT(validation_error(s),
-             Contains("run.integrator = \"<invalid>\": must be one of \"exponential\", \"euler\""));
+             Contains("run.integrator = \"<invalid>\": must be one of \"exponential\", \"exponential-midpoint\", \"euler\""));
 
   s.integrator = IntegratorKind::euler;
   s.gap_inflow = -1.0;  // the "derive it" default stays valid ...
