@@ -45,11 +45,12 @@ void apply_overrides(spoutflow::Scene& s, const RunArgs& a) {
   spoutflow::validate_scene(s);
 }
 
-// summary.json, impacts.csv and zones.csv of one run, each written atomically.
+// summary.json, impacts.csv, zones.csv and the statistics tables of one run, each written atomically.
 void write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
   spoutflow::write_file_atomic(dir + "/summary.json", spoutflow::summary_json(r));
   spoutflow::write_file_atomic(dir + "/impacts.csv", spoutflow::impacts_csv(r));
   spoutflow::write_file_atomic(dir + "/zones.csv", spoutflow::zones_csv(r));
+  for (const auto& [name, text] : spoutflow::statistics_tables(r)) spoutflow::write_file_atomic(dir + "/" + name, text);
 }
 
 int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
@@ -64,7 +65,9 @@ int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
   const std::string path = s.output_dir + "/summary.json";
   if (!a.quiet) std::cerr << "\n";
   spoutflow::print_summary(r, std::cout);
-  std::cout << "summary written to " << path << " (tables: impacts.csv, zones.csv)\n";
+  std::cout << "summary written to " << path << " (tables: impacts.csv, zones.csv";
+  for (const auto& t : spoutflow::statistics_tables(r)) std::cout << ", " << t.first;
+  std::cout << ")\n";
   if (r.errors > 0 || r.wall_violations > 0) {
     std::cerr << "spoutflow: numerical failure: " << r.errors << " particles became non-finite, " << r.wall_violations
               << " ended inside a wall\n";
@@ -142,7 +145,7 @@ int main(int argc, char** argv) {
     sub->add_option("--precision", ra.precision, "float or double (overrides run.precision)")->check(CLI::IsMember({"float", "double"}));
     sub->add_flag("--quiet,-q", ra.quiet, "no progress line");
   };
-  CLI::App* run = app.add_subcommand("run", "run a scene; writes <out>/summary.json, impacts.csv, zones.csv");
+  CLI::App* run = app.add_subcommand("run", "run a scene; writes <out>/summary.json and CSV tables (zones, impacts, profiles, cycle times, ...)");
   add_run_options(run);
   CLI::App* cmp = app.add_subcommand("compare", "run a scene once per wall-impact model and tabulate the velocities");
   add_run_options(cmp);

@@ -491,6 +491,21 @@ const std::vector<Section>& schema() {
     };
     out.push_back(wall_section(-1));
     for (int w = 0; w < num_walls; ++w) out.push_back(wall_section(w));
+    const Limits bins = between(1.0, 10000.0);
+    out.push_back({"statistics",
+                   {
+                       flag("tracking", "off", "on", SCENE_FIELD(statistics.tracking)),
+                       flag("profiles", "off", "on", SCENE_FIELD(statistics.profiles)),
+                       integer("height_bins", bins, SCENE_FIELD(statistics.height_bins)),
+                       integer("radius_bins", bins, SCENE_FIELD(statistics.radius_bins)),
+                       integer("radius_bands", between(1.0, 100.0), SCENE_FIELD(statistics.radius_bands)),
+                       integer("concentration_r_bins", bins, SCENE_FIELD(statistics.concentration_r_bins)),
+                       integer("concentration_z_bins", bins, SCENE_FIELD(statistics.concentration_z_bins)),
+                       integer("cycle_time_bins", bins, SCENE_FIELD(statistics.cycle_time_bins)),
+                       real("cycle_time_max", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.cycle_time_max)),
+                       integer("residence_time_bins", bins, SCENE_FIELD(statistics.residence_time_bins)),
+                       real("residence_time_max", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.residence_time_max)),
+                   }});
     out.push_back({"output", {text("dir", SCENE_FIELD(output_dir))}});
     return out;
   }();
@@ -908,6 +923,16 @@ void check_across_keys(const Scene& s, const Report& report) {
     rule.require(s.warmup < s.duration, {"run.warmup", "run.duration"}, "warmup must be < duration");
   }
   rule.require(s.sample_interval >= s.dt, {"run.sample_interval", "run.dt"}, "sample_interval must be >= dt");
+  // [statistics]: the tracking arrays hold step numbers in 32 bits.
+  rule.require(!s.statistics.tracking || s.total_steps() < 2147483647,
+               {"statistics.tracking", "run.steps", "run.duration", "run.dt"},
+               "circulation tracking counts steps in 32 bits: the run must take < 2147483647 steps (or tracking = \"off\")");
+  rule.require(std::int64_t(s.statistics.concentration_r_bins) * s.statistics.concentration_z_bins <= 4000000,
+               {"statistics.concentration_r_bins", "statistics.concentration_z_bins"},
+               "the concentration map may have at most 4000000 cells (r bins * z bins)");
+  rule.require(s.statistics.cycle_time_max > s.dt, {"statistics.cycle_time_max", "run.dt"}, "cycle_time_max must be > dt");
+  rule.require(s.statistics.residence_time_max > s.dt, {"statistics.residence_time_max", "run.dt"},
+               "residence_time_max must be > dt");
 
   // [geometry]
   const bool has_cone = g.cone_bottom_diameter > 0.0 && g.cone_height > 0.0;

@@ -46,6 +46,21 @@ struct WallSpec {
   double roughness_ra = 0.0, roughness_rq = 0.0, roughness_rsm = 0.0;   // m; when ra > 0 the tilt follows Sommerfeld & Huber
 };
 
+// [statistics]: what is accumulated during the run (kernels/run_statistics.hpp defines each).
+struct StatisticsSpec {
+  bool tracking = true;             // cycle time, residence time per pass, circulation rate (every step)
+  bool profiles = true;             // v_z profiles over height and radius, r-z concentration map (every sample)
+  int height_bins = 40;             // v_z(z) bins over the tube length, tube and annulus
+  int radius_bins = 30;             // v_z(r) bins over the vessel radius
+  int radius_bands = 3;             // height bands over the tube length, one v_z(r) profile each
+  int concentration_r_bins = 30;    // concentration map: bins over the vessel radius
+  int concentration_z_bins = 120;   // and over the vessel height
+  int cycle_time_bins = 200;        // cycle-time histogram over [0, cycle_time_max), plus one open bin
+  double cycle_time_max = 10.0;     // s
+  int residence_time_bins = 100;    // residence-time histogram over [0, residence_time_max), plus one open bin
+  double residence_time_max = 1.0;  // s
+};
+
 struct Scene {
   std::string source = "<scene>";   // file name the scene came from, for messages
 
@@ -89,6 +104,9 @@ struct Scene {
 
   // [walls.<name>] per wall id; [walls.default] fills the ones not named
   std::array<WallSpec, num_walls> walls{};
+
+  // [statistics]
+  StatisticsSpec statistics;
 
   // [output]
   std::string output_dir = "spoutflow-out";

@@ -112,11 +112,34 @@ double check_injection_region(const Scene& s) {
   return double(ok) / pilot;
 }
 
+StatisticsLayout statistics_layout(const Scene& s) {
+  StatisticsLayout l;
+  const StatisticsSpec& t = s.statistics;
+  l.tracking = t.tracking;
+  l.profiles = t.profiles;
+  l.dt = s.dt;
+  l.z0 = s.geometry.tube_gap;
+  l.z1 = s.geometry.tube_gap + s.geometry.tube_length;
+  l.r_in = 0.5 * s.geometry.tube_inner_diameter;
+  l.r_vessel = 0.5 * s.geometry.vessel_diameter;
+  l.height = s.geometry.vessel_height;
+  l.height_bins = t.height_bins;
+  l.radius_bins = t.radius_bins;
+  l.radius_bands = t.radius_bands;
+  l.conc_r_bins = t.concentration_r_bins;
+  l.conc_z_bins = t.concentration_z_bins;
+  l.cycle_bins = t.cycle_time_bins;
+  l.cycle_max = t.cycle_time_max;
+  l.residence_bins = t.residence_time_bins;
+  l.residence_max = t.residence_time_max;
+  return l;
+}
+
 std::uint64_t particle_bytes(const Scene& s) {
   const bool spin = !all_walls_fixed(s) && wall_model_set<double>(s).any_rotation();   // as the run decides it
   const std::uint64_t per = s.precision == Precision::float32 ? ParticleStore<float>::bytes_per_particle(spin)
                                                               : ParticleStore<double>::bytes_per_particle(spin);
-  return per * std::uint64_t(s.count);
+  return (per + RunStatistics<Kokkos::HostSpace>::bytes_per_particle(s.statistics.tracking)) * std::uint64_t(s.count);
 }
 
 std::uint64_t available_memory_bytes() {

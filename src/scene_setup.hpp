@@ -8,6 +8,7 @@
 #include "gas_analytic.hpp"
 #include "injection.hpp"
 #include "particle_push.hpp"
+#include "run_statistics.hpp"
 #include "scene.hpp"
 #include "wall_impact.hpp"
 
@@ -20,6 +21,8 @@ class ResourceError : public SceneError {
 };
 
 SpoutGasParams gas_params(const Scene& s);
+// The bins and switches of the run statistics ([statistics] with the geometry and dt).
+StatisticsLayout statistics_layout(const Scene& s);
 InjectionRegion injection_region(const Scene& s);
 
 template <class Real>
@@ -77,7 +80,7 @@ WallModelSet<Real> wall_model_set(const Scene& s) {
 // same geometry and RNG as the kernel). Throws SceneError when it is zero.
 double check_injection_region(const Scene& s);
 
-// Bytes the particle arrays of a scene need, and a ResourceError refusal when they exceed
+// Bytes the particle arrays of a scene need (with the statistics' per-particle tracking arrays), and a ResourceError refusal when they exceed
 // the memory this machine has available (RELIABILITY 10).
 std::uint64_t particle_bytes(const Scene& s);
 std::uint64_t available_memory_bytes();

@@ -7,6 +7,7 @@
 
 #include "impact_statistics.hpp"
 #include "progress.hpp"
+#include "run_statistics.hpp"
 #include "scene_setup.hpp"
 #include "wall_clearance.hpp"
 #include "zone_statistics.hpp"
@@ -24,6 +25,67 @@ using Mem = Exec::memory_space;
 
 double fixed_mean(std::int64_t sum, std::int64_t n) { return n > 0 ? double(sum) * istat::unit / double(n) : 0.0; }
 
+TimeDistribution time_distribution(std::int64_t count, std::int64_t step_sum, const std::vector<std::int64_t>& hist,
+                                   double bin_width, double dt) {
+  TimeDistribution d;
+  d.count = count;
+  d.mean = count > 0 ? double(step_sum) * dt / double(count) : 0.0;
+  d.bin_width = bin_width;
+  d.hist = hist;
+  d.median = histogram_median(hist.data(), int(hist.size()), 0.0, bin_width);
+  return d;
+}
+
+template <class V>
+std::vector<std::int64_t> to_vector(const V& v) {
+  const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+  std::vector<std::int64_t> out;
+  if constexpr (unsigned(V::rank) == 1) {
+    for (std::size_t i = 0; i < h.extent(0); ++i) out.push_back(h(i));
+  } else {
+    for (std::size_t i = 0; i < h.extent(0); ++i)
+      for (std::size_t j = 0; j < h.extent(1); ++j) out.push_back(h(i, j));
+  }
+  return out;
+}
+
+// The run statistics' accumulators as results in SI units.
+template <class Mem>
+void collect_statistics(const RunStatistics<Mem>& st, const Scene& s, double measured, RunResult& res) {
+  const StatisticsLayout& L = st.layout;
+  CirculationResult& c = res.circulation;
+  c.tracked = L.tracking;
+  c.measured_time = measured;
+  c.particle_mass = s.density * M_PI * s.diameter * s.diameter * s.diameter / 6.0;
+  const auto e = st.events;
+  c.entries = e(ev::entries);
+  c.top_crossings = e(ev::transitions + zone_tube * num_zones + zone_fountain);
+  c.exits_top = e(ev::exits_top);
+  c.exits_bottom = e(ev::exits_bottom);
+  c.entries_per_s = measured > 0 ? double(c.entries) / measured : 0.0;
+  c.circulation_per_s = measured > 0 ? double(c.top_crossings) / measured : 0.0;
+  c.circulation_kg_per_s = c.circulation_per_s * c.particle_mass;
+  for (int k = 0; k < num_zones * num_zones; ++k) c.transitions.push_back(e(ev::transitions + k));
+  c.cycle = time_distribution(e(ev::cycles), e(ev::cycle_steps), to_vector(st.cycle_hist), L.cycle_max / L.cycle_bins, L.dt);
+  c.residence = time_distribution(e(ev::passes), e(ev::pass_steps), to_vector(st.residence_hist),
+                                  L.residence_max / L.residence_bins, L.dt);
+
+  ProfileResult& pr = res.profiles;
+  pr.sampled = L.profiles;
+  pr.z0 = L.z0; pr.z1 = L.z1; pr.r_vessel = L.r_vessel; pr.height = L.height;
+  pr.height_bins = L.height_bins; pr.radius_bins = L.radius_bins; pr.radius_bands = L.radius_bands;
+  pr.conc_r_bins = L.conc_r_bins; pr.conc_z_bins = L.conc_z_bins;
+  pr.height_count = to_vector(st.height_count);
+  const std::vector<std::int64_t> hv = to_vector(st.height_vz);
+  pr.radius_count = to_vector(st.radius_count);
+  const std::vector<std::int64_t> rv = to_vector(st.radius_vz);
+  for (std::size_t k = 0; k < hv.size(); ++k)
+    pr.height_mean_vz.push_back(pr.height_count[k] > 0 ? double(hv[k]) * profile_vz_unit / double(pr.height_count[k]) : 0.0);
+  for (std::size_t k = 0; k < rv.size(); ++k)
+    pr.radius_mean_vz.push_back(pr.radius_count[k] > 0 ? double(rv[k]) * profile_vz_unit / double(pr.radius_count[k]) : 0.0);
+  pr.conc_count = to_vector(st.conc_count);
+}
+
 template <class Real, class Drag, class Integrator, class Walls>
 RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, bool rotation) {
   compat::ScopedRegion region("spoutflow::run");
@@ -39,34 +101,33 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
                      " of " + std::to_string(s.count) + " particles found no free spot in " +
                      std::to_string(injection_attempts) + " tries; the region is almost all wall: enlarge it");
   }
-  const ImpactRecorder<Mem> recorder("spoutflow::impact_statistics");
-  const ZoneHistogram<Mem> vz_hist("spoutflow::vz_histogram", num_zones, zstat::vz_bins);
+  // Every accumulator of the run, in one struct (kernels/run_statistics.hpp; a checkpoint saves it whole).
+  const RunStatistics<Mem> st(statistics_layout(s), p.size(), tally::size);
+  init_tracking(exec, p, bed, st);
 
   const std::int64_t nsteps = s.total_steps();
   const std::int64_t warm_steps = std::int64_t(std::ceil(s.warmup / s.dt - 1e-9));
   const std::int64_t every = std::max<std::int64_t>(1, std::llround(s.sample_interval / s.dt));
 
   RunResult res;
-  __int128 zcount[num_zones] = {}, zsum[num_zones] = {}, zsum2[num_zones] = {};
-  std::int64_t total_active_samples = 0;
-  PushTally tot{};
   Progress progress(opts.quiet, opts.progress_every, double(nsteps) * s.dt, s.count);
   Kokkos::fence();
   Kokkos::Timer timer;
+  double stats_seconds = 0.0;
   for (std::int64_t step = 1; step <= nsteps; ++step) {
     prm.step = std::uint64_t(step);
-    const PushTally t = push_particles(exec, p, bed, gas, Drag{}, Integrator{}, walls, prm, recorder);
-    for (int k = 0; k < tally::size; ++k) tot.v[k] += t.v[k];
-    if (step > warm_steps && (step - warm_steps) % every == 0) {
-      const ZoneSample z = sample_zones(exec, p, bed, vz_hist);
-      for (int k = 0; k < num_zones; ++k) {
-        zcount[k] += z.v[zstat::count + k];
-        zsum[k] += z.v[zstat::vz_sum + k];
-        zsum2[k] += z.v[zstat::vz2_sum + k];
-        total_active_samples += z.v[zstat::count + k];
-      }
-      res.samples += 1;
+    const PushTally t = push_particles(exec, p, bed, gas, Drag{}, Integrator{}, walls, prm, st.impacts);
+    for (int k = 0; k < tally::size; ++k) st.push_tally(k) += t.v[k];
+    const bool measuring = step > warm_steps;
+    const double t0 = timer.seconds();
+    track_circulation(exec, p, bed, st, step, measuring);
+    if (measuring && (step - warm_steps) % every == 0) {
+      st.add_zone_sample(sample_zones(exec, p, bed, st.vz_hist));
+      sample_profiles(exec, p, bed, st);
+      Kokkos::fence();
+      st.samples(0) += 1;
     }
+    stats_seconds += timer.seconds() - t0;
     progress.update(timer.seconds(), double(step) * s.dt, step, step == nsteps);
   }
   Kokkos::fence();
@@ -90,20 +151,29 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   res.particle_steps_per_second = res.wall_seconds > 0 ? double(nsteps) * double(s.count) / res.wall_seconds : 0.0;
   res.bytes_per_particle = ParticleStore<Real>::bytes_per_particle(rotation);
   res.warmup = double(warm_steps) * s.dt;
+  res.samples = st.samples(0);
+  res.stats_seconds = stats_seconds;
+  res.bytes_per_particle += RunStatistics<Mem>::bytes_per_particle(st.layout.tracking);
+  const double measured = double(nsteps - warm_steps) * s.dt;
+  collect_statistics(st, s, measured, res);
 
-  const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vz_hist);
-  const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), recorder.data);
+  const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.vz_hist);
+  const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.impacts.data);
+  __int128 total_active_samples = 0;
+  for (int k = 0; k < num_zones; ++k) total_active_samples += st.get_moment(zstat::count + k);
   for (int k = 0; k < num_zones; ++k) {
     ZoneResult& z = res.zones[k];
-    z.samples = std::int64_t(zcount[k]);
+    const __int128 zcount = st.get_moment(zstat::count + k);
+    z.samples = std::int64_t(zcount);
     if (z.samples > 0) {
-      const double n = double(zcount[k]);
-      z.mean_vz = double(zsum[k]) * zstat::vz_unit / n;
-      const double m2 = double(zsum2[k]) * zstat::vz2_unit / n;
+      const double n = double(zcount);
+      z.mean_vz = double(st.get_moment(zstat::vz_sum + k)) * zstat::vz_unit / n;
+      const double m2 = double(st.get_moment(zstat::vz2_sum + k)) * zstat::vz2_unit / n;
       z.std_vz = std::sqrt(std::max(0.0, m2 - z.mean_vz * z.mean_vz));
       z.median_vz = histogram_median(&hist(k, 0), zstat::vz_bins, -zstat::vz_range - zstat::vz_bin, zstat::vz_bin);
     }
-    z.fraction = total_active_samples > 0 ? double(zcount[k]) / double(total_active_samples) : 0.0;
+    z.fraction = total_active_samples > 0 ? double(zcount) / double(total_active_samples) : 0.0;
+    for (int b = 0; b < zstat::vz_bins; ++b) res.vz_hist.push_back(hist(k, b));
     const int row = num_walls + k;
     z.impacts = imp(row, istat::count);
     z.mean_e_n = fixed_mean(imp(row, istat::en_sum), z.impacts);
@@ -121,10 +191,10 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
     for (int b = 0; b < istat::angle_bins; ++b) wr.angle_hist.push_back(imp(w, istat::angle_hist + b));
     for (int b = 0; b < istat::speed_bins; ++b) wr.speed_hist.push_back(imp(w, istat::speed_hist + b));
   }
-  res.impacts = tot.v[tally::impacts];
-  res.errors = tot.v[tally::errors];
-  res.truncated_steps = tot.v[tally::truncated];
-  res.resting_contacts = tot.v[tally::resting];
+  res.impacts = st.push_tally(tally::impacts);
+  res.errors = st.push_tally(tally::errors);
+  res.truncated_steps = st.push_tally(tally::truncated);
+  res.resting_contacts = st.push_tally(tally::resting);
   res.active = s.count - res.errors;
   res.wall_violations = count_wall_violations(exec, p, bed);
   return res;

@@ -31,6 +31,39 @@ struct WallResult {
   std::vector<std::int64_t> angle_hist, speed_hist;   // bins: impact_statistics.hpp
 };
 
+// A distribution of times (cycle time, residence time per pass), from whole steps.
+struct TimeDistribution {
+  std::int64_t count = 0;
+  double mean = 0.0, median = 0.0;    // s; mean exact (step sums), median from the histogram
+  double bin_width = 0.0;             // s
+  std::vector<std::int64_t> hist;     // bins of bin_width from 0; the last one open-ended
+};
+
+// Circulation through the draft tube (definitions in kernels/run_statistics.hpp).
+struct CirculationResult {
+  bool tracked = false;
+  double measured_time = 0.0;              // s after the warm-up
+  double particle_mass = 0.0;              // kg
+  std::int64_t entries = 0;                // entries into the tube from below
+  std::int64_t top_crossings = 0;          // upward crossings of the tube's top plane (tube -> fountain)
+  std::int64_t exits_top = 0, exits_bottom = 0;   // how the completed passes ended
+  double entries_per_s = 0.0, circulation_per_s = 0.0, circulation_kg_per_s = 0.0;
+  TimeDistribution cycle, residence;
+  std::vector<std::int64_t> transitions;   // num_zones x num_zones, from-major: zone changes between steps
+};
+
+// v_z profiles and the concentration map (bins in kernels/run_statistics.hpp).
+struct ProfileResult {
+  bool sampled = false;
+  double z0 = 0, z1 = 0, r_vessel = 0, height = 0;   // m
+  int height_bins = 0, radius_bins = 0, radius_bands = 0, conc_r_bins = 0, conc_z_bins = 0;
+  std::vector<std::int64_t> height_count;     // (2: tube, annulus) x height_bins, particle-samples
+  std::vector<double> height_mean_vz;         // m/s, 0 where the count is 0
+  std::vector<std::int64_t> radius_count;     // radius_bands x radius_bins
+  std::vector<double> radius_mean_vz;         // m/s
+  std::vector<std::int64_t> conc_count;       // conc_r_bins x conc_z_bins, particle-samples (r-major)
+};
+
 struct RunResult {
   std::string scene, version, backend;
   int threads = 1;
@@ -46,6 +79,10 @@ struct RunResult {
   std::array<WallResult, 6> walls_by_id{};   // indexed by WallId
   std::int64_t active = 0, errors = 0, truncated_steps = 0, resting_contacts = 0, impacts = 0;
   std::int64_t wall_violations = 0;     // particles with phi < r at the end (must be 0)
+  std::vector<std::int64_t> vz_hist;    // num_zones x zstat::vz_bins (zone_statistics.hpp), zone-major
+  CirculationResult circulation;
+  ProfileResult profiles;
+  double stats_seconds = 0.0;           // wall-clock s spent in the tracking and profile kernels
 };
 
 struct RunOptions {

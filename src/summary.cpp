@@ -12,6 +12,7 @@
 
 #include "impact_statistics.hpp"
 #include "spout_bed.hpp"
+#include "zone_statistics.hpp"
 
 namespace spoutflow {
 
@@ -85,6 +86,31 @@ std::string summary_json(const RunResult& r) {
   }
   o << "  },\n  \"impact_histograms\": {\"angle_bin_deg\": " << num(istat::angle_bin_deg)
     << ", \"speed_bin_m_per_s\": " << num(istat::speed_bin) << ", \"last_speed_bin_open\": true},\n";
+  const CirculationResult& c = r.circulation;
+  auto dist = [](const TimeDistribution& d) {
+    return "{\"count\": " + std::to_string(d.count) + ", \"mean_s\": " + num(d.mean) + ", \"median_s\": " + num(d.median) +
+           ", \"bin_width_s\": " + num(d.bin_width) + ", \"last_bin_open\": true, \"histogram\": " + int_list(d.hist) + "}";
+  };
+  o << "  \"circulation\": {\"tracked\": " << (c.tracked ? "true" : "false") << ", \"measured_time_s\": " << num(c.measured_time)
+    << ", \"particle_mass_kg\": " << num(c.particle_mass) << ",\n    \"tube_entries_from_below\": " << c.entries
+    << ", \"tube_entries_per_s\": " << num(c.entries_per_s) << ", \"top_plane_crossings_up\": " << c.top_crossings
+    << ", \"circulation_rate_particles_per_s\": " << num(c.circulation_per_s)
+    << ", \"circulation_rate_kg_per_s\": " << num(c.circulation_kg_per_s) << ",\n    \"passes_exit_top\": " << c.exits_top
+    << ", \"passes_exit_bottom\": " << c.exits_bottom << ",\n    \"cycle_time\": " << dist(c.cycle)
+    << ",\n    \"residence_time_tube\": " << dist(c.residence) << ",\n    \"zone_transitions\": {";
+  for (int a = 0; a < num_zones && !c.transitions.empty(); ++a) {
+    o << (a ? ", " : "") << quoted(zone_name(a)) << ": {";
+    for (int b = 0; b < num_zones; ++b)
+      o << (b ? ", " : "") << quoted(zone_name(b)) << ": " << c.transitions[std::size_t(a * num_zones + b)];
+    o << "}";
+  }
+  o << "}},\n";
+  o << "  \"profiles\": {\"sampled\": " << (r.profiles.sampled ? "true" : "false") << ", \"height_bins\": " << r.profiles.height_bins
+    << ", \"radius_bins\": " << r.profiles.radius_bins << ", \"radius_bands\": " << r.profiles.radius_bands
+    << ", \"concentration_bins_r_z\": [" << r.profiles.conc_r_bins << ", " << r.profiles.conc_z_bins << "]},\n";
+  o << "  \"tables\": [\"zones.csv\", \"impacts.csv\"";
+  for (const auto& t : statistics_tables(r)) o << ", " << quoted(t.first);
+  o << "],\n";
   o << "  \"walls\": {\n";
   for (int w = 0; w < num_walls; ++w) {
     const WallResult& wr = r.walls_by_id[w];
@@ -130,6 +156,82 @@ std::string zones_csv(const RunResult& r) {
   return o.str();
 }
 
+std::vector<std::pair<std::string, std::string>> statistics_tables(const RunResult& r) {
+  std::vector<std::pair<std::string, std::string>> out;
+  {
+    std::ostringstream o;
+    o << "vz_lo_m_per_s,vz_hi_m_per_s";
+    for (int z = 0; z < num_zones; ++z) o << "," << zone_name(z) << "_count";
+    o << "\n";
+    for (int b = 0; b < zstat::vz_bins && r.vz_hist.size() == std::size_t(num_zones * zstat::vz_bins); ++b) {
+      const double lo = -zstat::vz_range + (b - 1) * zstat::vz_bin;
+      o << (b == 0 ? "-inf" : num(lo)) << "," << (b + 1 == zstat::vz_bins ? "inf" : num(lo + zstat::vz_bin));
+      for (int z = 0; z < num_zones; ++z) o << "," << r.vz_hist[std::size_t(z * zstat::vz_bins + b)];
+      o << "\n";
+    }
+    out.emplace_back("vz_histogram.csv", o.str());
+  }
+  const ProfileResult& p = r.profiles;
+  if (p.sampled) {
+    std::ostringstream o;
+    o << "z_lo_m,z_hi_m,tube_count,tube_vz_mean_m_per_s,annulus_count,annulus_vz_mean_m_per_s\n";
+    const double dz = (p.z1 - p.z0) / p.height_bins;
+    for (int b = 0; b < p.height_bins; ++b) {
+      const std::size_t t = std::size_t(b), a = std::size_t(p.height_bins + b);
+      o << num(p.z0 + b * dz) << "," << num(p.z0 + (b + 1) * dz) << "," << p.height_count[t] << ","
+        << num(p.height_mean_vz[t]) << "," << p.height_count[a] << "," << num(p.height_mean_vz[a]) << "\n";
+    }
+    out.emplace_back("profile_height.csv", o.str());
+    std::ostringstream q;
+    q << "band,z_lo_m,z_hi_m,r_lo_m,r_hi_m,count,vz_mean_m_per_s\n";
+    const double bz = (p.z1 - p.z0) / p.radius_bands, dr = p.r_vessel / p.radius_bins;
+    for (int k = 0; k < p.radius_bands; ++k)
+      for (int b = 0; b < p.radius_bins; ++b) {
+        const std::size_t i = std::size_t(k * p.radius_bins + b);
+        q << k << "," << num(p.z0 + k * bz) << "," << num(p.z0 + (k + 1) * bz) << "," << num(b * dr) << "," << num((b + 1) * dr)
+          << "," << p.radius_count[i] << "," << num(p.radius_mean_vz[i]) << "\n";
+      }
+    out.emplace_back("profile_radius.csv", q.str());
+    std::ostringstream c;
+    c << "r_lo_m,r_hi_m,z_lo_m,z_hi_m,cell_volume_m3,count,mean_particles,particles_per_m3\n";
+    const double cr = p.r_vessel / p.conc_r_bins, cz = p.height / p.conc_z_bins;
+    const double samples = double(r.samples);
+    for (int i = 0; i < p.conc_r_bins; ++i)
+      for (int j = 0; j < p.conc_z_bins; ++j) {
+        const std::int64_t n = p.conc_count[std::size_t(i * p.conc_z_bins + j)];
+        const double r0 = i * cr, r1 = (i + 1) * cr;
+        const double vol = M_PI * (r1 * r1 - r0 * r0) * cz;   // the annular cell, walls included
+        const double mean = samples > 0 ? double(n) / samples : 0.0;
+        c << num(r0) << "," << num(r1) << "," << num(j * cz) << "," << num((j + 1) * cz) << "," << num(vol) << "," << n << ","
+          << num(mean) << "," << num(mean / vol) << "\n";
+      }
+    out.emplace_back("concentration.csv", c.str());
+  }
+  const CirculationResult& cc = r.circulation;
+  if (cc.tracked) {
+    auto hist = [](const TimeDistribution& d, const char* name) {
+      std::ostringstream o;
+      o << name << "_lo_s," << name << "_hi_s,count\n";
+      for (std::size_t b = 0; b < d.hist.size(); ++b)
+        o << num(double(b) * d.bin_width) << "," << (b + 1 < d.hist.size() ? num(double(b + 1) * d.bin_width) : "inf") << ","
+          << d.hist[b] << "\n";
+      return o.str();
+    };
+    out.emplace_back("cycle_time.csv", hist(cc.cycle, "cycle_time"));
+    out.emplace_back("residence_time.csv", hist(cc.residence, "residence_time"));
+    std::ostringstream o;
+    o << "measured_time_s,tube_entries_from_below,tube_entries_per_s,top_plane_crossings_up,circulation_rate_particles_per_s,"
+         "circulation_rate_kg_per_s,cycles,cycle_time_mean_s,cycle_time_median_s,passes,residence_time_mean_s,"
+         "residence_time_median_s,passes_exit_top,passes_exit_bottom\n";
+    o << num(cc.measured_time) << "," << cc.entries << "," << num(cc.entries_per_s) << "," << cc.top_crossings << ","
+      << num(cc.circulation_per_s) << "," << num(cc.circulation_kg_per_s) << "," << cc.cycle.count << "," << num(cc.cycle.mean)
+      << "," << num(cc.cycle.median) << "," << cc.residence.count << "," << num(cc.residence.mean) << ","
+      << num(cc.residence.median) << "," << cc.exits_top << "," << cc.exits_bottom << "\n";
+    out.emplace_back("circulation.csv", o.str());
+  }
+  return out;
+}
+
 void print_summary(const RunResult& r, std::ostream& os) {
   char line[256];
   std::snprintf(line, sizeof line, "spoutflow %s  %s  %lld particles  %lld steps of %.3g s  (%.4g s simulated, %s, %s)\n",
@@ -160,6 +262,21 @@ void print_summary(const RunResult& r, std::ostream& os) {
     const WallResult& wr = r.walls_by_id[w];
     std::snprintf(line, sizeof line, "  %-12s %-17s %11lld %10.4g %10.4f %9.2f %7.3f %7.3f\n", wall_name(w), wr.model.c_str(),
                   (long long)wr.impacts, wr.impact_rate, wr.mean_impact_speed, wr.mean_angle_deg, wr.mean_e_n, wr.mean_e_t);
+    os << line;
+  }
+  const CirculationResult& c = r.circulation;
+  if (c.tracked) {
+    std::snprintf(line, sizeof line, "\ncirculation through the draft tube (%.3g s measured)\n", c.measured_time);
+    os << line;
+    std::snprintf(line, sizeof line, "  circulation rate  %.4g particles/s  %.4g kg/s   (up through the top plane; %.4g entries/s from below)\n",
+                  c.circulation_per_s, c.circulation_kg_per_s, c.entries_per_s);
+    os << line;
+    std::snprintf(line, sizeof line, "  cycle time        mean %.4g s  median %.4g s  (%lld cycles)\n", c.cycle.mean, c.cycle.median,
+                  (long long)c.cycle.count);
+    os << line;
+    std::snprintf(line, sizeof line, "  tube residence    mean %.4g s  median %.4g s  (%lld passes: %lld out the top, %lld back down)\n",
+                  c.residence.mean, c.residence.median, (long long)c.residence.count, (long long)c.exits_top,
+                  (long long)c.exits_bottom);
     os << line;
   }
   std::snprintf(line, sizeof line, "\nfates: %lld active, %lld error   particles inside walls: %lld   truncated particle-steps: %lld\n",

@@ -4,6 +4,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "simulation.hpp"
@@ -18,6 +19,10 @@ class IoError : public std::runtime_error {
 std::string summary_json(const RunResult& r);
 std::string impacts_csv(const RunResult& r);   // one row per wall, units in the column names
 std::string zones_csv(const RunResult& r);     // one row per zone
+// The tables of the run statistics (kernels/run_statistics.hpp): (file name, CSV text) pairs:
+// vz_histogram.csv, profile_height.csv, profile_radius.csv, concentration.csv, cycle_time.csv,
+// residence_time.csv, circulation.csv. Units are in the column names.
+std::vector<std::pair<std::string, std::string>> statistics_tables(const RunResult& r);
 void print_summary(const RunResult& r, std::ostream& os);
 
 // `spoutflow compare`: one row per wall model.

@@ -1,0 +1,267 @@
+// run_statistics.hpp: what coating engineers read off a run (DESIGN 6), accumulated on the
+// device while it runs: circulation (cycle) times, draft-tube residence time per pass, the
+// solids circulation rate, profiles of vertical velocity over height and radius, and an r-z
+// concentration map. Every accumulator is an integer (counts, step counts, fixed-point sums)
+// added with integer atomics or an integer reducer, so the results are exact and identical on
+// 1 or N threads and on any backend (DESIGN 2, RELIABILITY 5).
+//
+// Definitions (the time of a step n is n * dt, positions are those at the end of a step):
+//   entry (from below)  a particle whose zone was gap or annulus after step n-1 and is draft_tube
+//                       after step n: it crossed the tube's bottom plane z = tube_gap upward
+//                       inside the tube (r < R_inner); annulus -> tube can only happen through
+//                       the gap within one step.
+//   cycle time          steps between two successive entries of the same particle, times dt.
+//   pass / residence    from an entry until the particle first leaves the draft_tube zone, through
+//                       the top (into the fountain) or back down (into the gap); steps times dt.
+//   circulation rate    upward crossings of the tube's top plane z = tube_gap + tube_length inside
+//                       the tube (zone draft_tube -> fountain in one step), per second of measured
+//                       time, by every particle (also one that had entered from above); in kg/s
+//                       with the particle mass rho_p pi d^3 / 6. Entries from below are reported too.
+//   Events are recorded only after the warm-up (steps > warm_steps); the tracking state runs from
+//   step 1, so a cycle that began during the warm-up and ends after it counts. Cycles longer than
+//   the measured time cannot be seen (censoring): the mean is that of the cycles completed.
+//
+// Checkpointing: RunStatistics below holds the complete state, every member a Kokkos View
+// (device Views in the run's memory space, host Views in HostSpace); `layout` (host) holds the
+// bin geometry the scene chose and must match on restart. Saving and restoring every View named
+// in RunStatistics::for_each_view() restores the statistics bit for bit.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "impact_statistics.hpp"
+#include "int_sum_reducer.hpp"
+#include "particle_store.hpp"
+#include "spout_bed.hpp"
+#include "zone_statistics.hpp"
+
+namespace spoutflow {
+
+// Bin geometry and switches of the statistics, from the scene's [statistics] table (SI).
+struct StatisticsLayout {
+  bool tracking = true;        // circulation / residence / crossing tracking every step
+  bool profiles = true;        // v_z profiles and concentration map at every sample
+  double dt = 1e-4;            // s
+  double z0 = 0.015, z1 = 0.215, r_in = 0.025;   // tube bottom and top plane, inner radius (m)
+  double r_vessel = 0.075, height = 0.6;          // extent of the concentration map and radial bins (m)
+  int height_bins = 40;        // v_z(z) bins over [z0, z1], tube and annulus
+  int radius_bins = 30;        // v_z(r) bins over [0, r_vessel]
+  int radius_bands = 3;        // equal height bands over [z0, z1], one radial profile each
+  int conc_r_bins = 30, conc_z_bins = 120;   // concentration map over [0, r_vessel] x [0, height]
+  int cycle_bins = 200;        // cycle-time histogram over [0, cycle_max), plus one open bin
+  double cycle_max = 10.0;     // s
+  int residence_bins = 100;    // residence-time histogram over [0, residence_max), plus one open bin
+  double residence_max = 1.0;  // s
+};
+
+// Layout of RunStatistics::events (host, exact counts; accumulated after the warm-up).
+namespace ev {
+constexpr int transitions = 0;                       // [num_zones * num_zones] zone changes from -> to: transitions + from * num_zones + to
+constexpr int entries = num_zones * num_zones;       // entries into the tube from below
+constexpr int cycles = entries + 1;                  // cycles completed (second and later entries)
+constexpr int cycle_steps = entries + 2;             // sum of the cycles' lengths in steps
+constexpr int passes = entries + 3;                  // tube passes completed (left the tube after an entry)
+constexpr int pass_steps = entries + 4;              // sum of their lengths in steps
+constexpr int exits_top = entries + 5;               // passes that left through the top (into the fountain)
+constexpr int exits_bottom = entries + 6;            // passes that fell back down into the gap (or annulus)
+constexpr int size = entries + 7;
+}  // namespace ev
+using EventSum = IntArray<ev::size>;
+
+// Rows of the height profile.
+constexpr int profile_tube = 0, profile_annulus = 1;
+// Fixed-point unit of the v_z sums of the profiles (m/s); int64 holds 9e12 particle-samples at 1 m/s per bin.
+constexpr double profile_vz_unit = 1e-6;
+
+template <class Mem>
+struct RunStatistics {
+  using host = Kokkos::HostSpace;
+  StatisticsLayout layout;
+
+  // Per particle, indexed like the ParticleStore's arrays (a reordering of the particles must
+  // permute these too). Empty when layout.tracking is off.
+  Kokkos::View<std::int32_t*, Mem> pass_start;   // >= 0: step of the entry that started the current tube pass;
+                                                 // < 0: not in a pass, -1 - (zone after the previous step)
+  Kokkos::View<std::int32_t*, Mem> last_entry;   // step of the last entry from below, -1 if none yet
+
+  // Per-step events (host: summed from an integer reduction each step).
+  Kokkos::View<std::int64_t*, host> events;           // [ev::size], see namespace ev
+  Kokkos::View<std::int64_t*, Mem> cycle_hist;        // [cycle_bins + 1], bin width cycle_max / cycle_bins, last open
+  Kokkos::View<std::int64_t*, Mem> residence_hist;    // [residence_bins + 1], likewise
+
+  // Sampled every sample_interval after the warm-up.
+  Kokkos::View<std::int64_t*, host> samples;          // [1]: samples taken
+  Kokkos::View<std::int64_t**, host> zone_moments;    // (zstat::size, 2): the per-zone count, sum v_z, sum v_z^2 of
+                                                      // sample_zones as 128-bit integers, (high word, low word)
+  ZoneHistogram<Mem> vz_hist;                         // (num_zones, zstat::vz_bins): v_z histogram per zone
+  Kokkos::View<std::int64_t**, Mem> height_count;     // (2: tube, annulus; height_bins) particle-samples
+  Kokkos::View<std::int64_t**, Mem> height_vz;        // same shape, sum v_z in units of profile_vz_unit
+  Kokkos::View<std::int64_t**, Mem> radius_count;     // (radius_bands, radius_bins) particle-samples
+  Kokkos::View<std::int64_t**, Mem> radius_vz;        // same shape, sum v_z in units of profile_vz_unit
+  Kokkos::View<std::int64_t**, Mem> conc_count;       // (conc_r_bins, conc_z_bins) particle-samples per r-z cell
+
+  // Impacts (recorded inside the push) and the push tallies (host, summed each step).
+  ImpactRecorder<Mem> impacts;                        // data: (istat::rows, istat::fields)
+  Kokkos::View<std::int64_t*, host> push_tally;       // [tally::size] of particle_push.hpp
+
+  RunStatistics() = default;
+  RunStatistics(const StatisticsLayout& l, std::size_t particles, int push_tally_size)
+      : layout(l),
+        pass_start("spoutflow::stats::pass_start", l.tracking ? particles : 0),
+        last_entry("spoutflow::stats::last_entry", l.tracking ? particles : 0),
+        events("spoutflow::stats::events", ev::size),
+        cycle_hist("spoutflow::stats::cycle_hist", l.cycle_bins + 1),
+        residence_hist("spoutflow::stats::residence_hist", l.residence_bins + 1),
+        samples("spoutflow::stats::samples", 1),
+        zone_moments("spoutflow::stats::zone_moments", zstat::size, 2),
+        vz_hist("spoutflow::stats::vz_hist", num_zones, zstat::vz_bins),
+        height_count("spoutflow::stats::height_count", 2, l.height_bins),
+        height_vz("spoutflow::stats::height_vz", 2, l.height_bins),
+        radius_count("spoutflow::stats::radius_count", l.radius_bands, l.radius_bins),
+        radius_vz("spoutflow::stats::radius_vz", l.radius_bands, l.radius_bins),
+        conc_count("spoutflow::stats::conc_count", l.conc_r_bins, l.conc_z_bins),
+        impacts("spoutflow::stats::impacts"),
+        push_tally("spoutflow::stats::push_tally", push_tally_size) {}
+
+  // Bytes per particle the tracking arrays add.
+  static constexpr std::size_t bytes_per_particle(bool tracking) { return tracking ? 2 * sizeof(std::int32_t) : 0; }
+
+  // Every View of the state, with its label, for a checkpoint writer: f(view) for each.
+  template <class F>
+  void for_each_view(F&& f) const {
+    f(pass_start); f(last_entry); f(events); f(cycle_hist); f(residence_hist); f(samples); f(zone_moments);
+    f(vz_hist); f(height_count); f(height_vz); f(radius_count); f(radius_vz); f(conc_count); f(impacts.data);
+    f(push_tally);
+  }
+
+  // Adds one sample_zones result to zone_moments (128-bit accumulation).
+  void add_zone_sample(const ZoneSample& z) const {
+    for (int k = 0; k < zstat::size; ++k) {
+      __int128 v = get_moment(k) + z.v[k];
+      zone_moments(k, 0) = std::int64_t(v >> 64);
+      zone_moments(k, 1) = std::int64_t(std::uint64_t(v & ~std::uint64_t(0)));
+    }
+  }
+  __int128 get_moment(int k) const {
+    return (__int128(zone_moments(k, 0)) << 64) | __int128(std::uint64_t(zone_moments(k, 1)));
+  }
+};
+
+namespace stats_detail {
+KOKKOS_INLINE_FUNCTION int bin_of(double v, double lo, double width, int n) {
+  const double b = (v - lo) / width;
+  return b < 0 ? 0 : (b >= double(n) ? n - 1 : int(b));
+}
+// Histogram bin of `steps` steps: [0, max) in n bins, bin n open-ended.
+KOKKOS_INLINE_FUNCTION int time_bin(std::int64_t steps, double dt, double max, int n) {
+  const double b = double(steps) * dt / (max / double(n));
+  return b >= double(n) ? n : int(b);
+}
+}  // namespace stats_detail
+
+// Starts the tracking state from the particles' current positions (after injection).
+template <class Exec, class Real, class Mem>
+void init_tracking(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
+                   const RunStatistics<Mem>& st) {
+  if (!st.layout.tracking) return;
+  const auto x = p.x, y = p.y, z = p.z;
+  const auto pass_start = st.pass_start, last_entry = st.last_entry;
+  auto kernel = KOKKOS_LAMBDA(const std::size_t i) {
+    pass_start(i) = -1 - bed.zone(Vec3<Real>{x(i), y(i), z(i)});
+    last_entry(i) = -1;
+  };
+  Kokkos::parallel_for("spoutflow::stats::init_tracking", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel);
+}
+
+// After step `step` (positions at the end of it): zone changes, entries from below, cycles and
+// passes. `record` false (warm-up) advances the state without counting.
+template <class Exec, class Real, class Mem>
+void track_circulation(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
+                       const RunStatistics<Mem>& st, std::int64_t step, bool record) {
+  if (!st.layout.tracking) return;
+  const auto x = p.x, y = p.y, z = p.z;
+  const auto status = p.status;
+  const auto pass_start = st.pass_start, last_entry = st.last_entry;
+  const auto cycle_hist = st.cycle_hist, residence_hist = st.residence_hist;
+  const StatisticsLayout L = st.layout;
+  const std::int32_t now = std::int32_t(step);
+  auto kernel = KOKKOS_LAMBDA(const std::size_t i, EventSum& e) {
+    if (status(i) != status_active) return;
+    const int zc = bed.zone(Vec3<Real>{x(i), y(i), z(i)});
+    const std::int32_t s = pass_start(i);
+    if (s >= 0) {   // in a pass: it ends when the particle leaves the tube zone
+      if (zc == zone_tube) return;
+      if (record) {
+        const std::int64_t n = now - s;
+        e.v[ev::passes] += 1;
+        e.v[ev::pass_steps] += n;
+        e.v[zc == zone_fountain ? ev::exits_top : ev::exits_bottom] += 1;
+        e.v[ev::transitions + zone_tube * num_zones + zc] += 1;
+        Kokkos::atomic_add(&residence_hist(stats_detail::time_bin(n, L.dt, L.residence_max, L.residence_bins)),
+                           std::int64_t(1));
+      }
+      pass_start(i) = -1 - zc;
+      return;
+    }
+    const int zp = -1 - s;
+    if (zc == zp) return;
+    if (record) e.v[ev::transitions + zp * num_zones + zc] += 1;
+    if (zc == zone_tube && (zp == zone_gap || zp == zone_annulus)) {
+      const std::int32_t le = last_entry(i);
+      if (record) {
+        e.v[ev::entries] += 1;
+        if (le >= 0) {
+          const std::int64_t n = now - le;
+          e.v[ev::cycles] += 1;
+          e.v[ev::cycle_steps] += n;
+          Kokkos::atomic_add(&cycle_hist(stats_detail::time_bin(n, L.dt, L.cycle_max, L.cycle_bins)), std::int64_t(1));
+        }
+      }
+      last_entry(i) = now;
+      pass_start(i) = now;
+    } else {
+      pass_start(i) = -1 - zc;
+    }
+  };
+  EventSum out;
+  Kokkos::parallel_reduce("spoutflow::stats::track_circulation", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel,
+                          IntArraySum<ev::size, Kokkos::HostSpace>(out));
+  if (record)
+    for (int k = 0; k < ev::size; ++k) st.events(k) += out.v[k];
+}
+
+// One sample of the v_z profiles and the concentration map.
+template <class Exec, class Real, class Mem>
+void sample_profiles(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
+                     const RunStatistics<Mem>& st) {
+  if (!st.layout.profiles) return;
+  const auto x = p.x, y = p.y, z = p.z, vz = p.vz;
+  const auto status = p.status;
+  const auto hc = st.height_count, hv = st.height_vz, rc = st.radius_count, rv = st.radius_vz, cc = st.conc_count;
+  const StatisticsLayout L = st.layout;
+  const double tube_len = L.z1 - L.z0;
+  auto kernel = KOKKOS_LAMBDA(const std::size_t i) {
+    if (status(i) != status_active) return;
+    const Vec3<Real> q{x(i), y(i), z(i)};
+    const int zn = bed.zone(q);
+    const double zz = double(q.z);
+    const double r = kmath::sqrt(double(q.x) * double(q.x) + double(q.y) * double(q.y));
+    const std::int64_t w = to_fixed(vz(i), profile_vz_unit);
+    if (zn == zone_tube || zn == zone_annulus) {
+      const int row = zn == zone_tube ? profile_tube : profile_annulus;
+      const int hb = stats_detail::bin_of(zz, L.z0, tube_len / L.height_bins, L.height_bins);
+      Kokkos::atomic_add(&hc(row, hb), std::int64_t(1));
+      Kokkos::atomic_add(&hv(row, hb), w);
+      const int band = stats_detail::bin_of(zz, L.z0, tube_len / L.radius_bands, L.radius_bands);
+      const int rb = stats_detail::bin_of(r, 0.0, L.r_vessel / L.radius_bins, L.radius_bins);
+      Kokkos::atomic_add(&rc(band, rb), std::int64_t(1));
+      Kokkos::atomic_add(&rv(band, rb), w);
+    }
+    const int cr = stats_detail::bin_of(r, 0.0, L.r_vessel / L.conc_r_bins, L.conc_r_bins);
+    const int cz = stats_detail::bin_of(zz, 0.0, L.height / L.conc_z_bins, L.conc_z_bins);
+    Kokkos::atomic_add(&cc(cr, cz), std::int64_t(1));
+  };
+  Kokkos::parallel_for("spoutflow::stats::sample_profiles", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel);
+}
+
+}  // namespace spoutflow
