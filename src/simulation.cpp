@@ -8,6 +8,7 @@
 #include "impact_statistics.hpp"
 #include "progress.hpp"
 #include "run_statistics.hpp"
+#include "statistics_results.hpp"
 #include "scene_setup.hpp"
 #include "wall_clearance.hpp"
 #include "zone_statistics.hpp"
@@ -24,67 +25,6 @@ using Exec = Kokkos::DefaultExecutionSpace;
 using Mem = Exec::memory_space;
 
 double fixed_mean(std::int64_t sum, std::int64_t n) { return n > 0 ? double(sum) * istat::unit / double(n) : 0.0; }
-
-TimeDistribution time_distribution(std::int64_t count, std::int64_t step_sum, const std::vector<std::int64_t>& hist,
-                                   double bin_width, double dt) {
-  TimeDistribution d;
-  d.count = count;
-  d.mean = count > 0 ? double(step_sum) * dt / double(count) : 0.0;
-  d.bin_width = bin_width;
-  d.hist = hist;
-  d.median = histogram_median(hist.data(), int(hist.size()), 0.0, bin_width);
-  return d;
-}
-
-template <class V>
-std::vector<std::int64_t> to_vector(const V& v) {
-  const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-  std::vector<std::int64_t> out;
-  if constexpr (unsigned(V::rank) == 1) {
-    for (std::size_t i = 0; i < h.extent(0); ++i) out.push_back(h(i));
-  } else {
-    for (std::size_t i = 0; i < h.extent(0); ++i)
-      for (std::size_t j = 0; j < h.extent(1); ++j) out.push_back(h(i, j));
-  }
-  return out;
-}
-
-// The run statistics' accumulators as results in SI units.
-template <class Mem>
-void collect_statistics(const RunStatistics<Mem>& st, const Scene& s, double measured, RunResult& res) {
-  const StatisticsLayout& L = st.layout;
-  CirculationResult& c = res.circulation;
-  c.tracked = L.tracking;
-  c.measured_time = measured;
-  c.particle_mass = s.density * M_PI * s.diameter * s.diameter * s.diameter / 6.0;
-  const auto e = st.events;
-  c.entries = e(ev::entries);
-  c.top_crossings = e(ev::transitions + zone_tube * num_zones + zone_fountain);
-  c.exits_top = e(ev::exits_top);
-  c.exits_bottom = e(ev::exits_bottom);
-  c.entries_per_s = measured > 0 ? double(c.entries) / measured : 0.0;
-  c.circulation_per_s = measured > 0 ? double(c.top_crossings) / measured : 0.0;
-  c.circulation_kg_per_s = c.circulation_per_s * c.particle_mass;
-  for (int k = 0; k < num_zones * num_zones; ++k) c.transitions.push_back(e(ev::transitions + k));
-  c.cycle = time_distribution(e(ev::cycles), e(ev::cycle_steps), to_vector(st.cycle_hist), L.cycle_max / L.cycle_bins, L.dt);
-  c.residence = time_distribution(e(ev::passes), e(ev::pass_steps), to_vector(st.residence_hist),
-                                  L.residence_max / L.residence_bins, L.dt);
-
-  ProfileResult& pr = res.profiles;
-  pr.sampled = L.profiles;
-  pr.z0 = L.z0; pr.z1 = L.z1; pr.r_vessel = L.r_vessel; pr.height = L.height;
-  pr.height_bins = L.height_bins; pr.radius_bins = L.radius_bins; pr.radius_bands = L.radius_bands;
-  pr.conc_r_bins = L.conc_r_bins; pr.conc_z_bins = L.conc_z_bins;
-  pr.height_count = to_vector(st.height_count);
-  const std::vector<std::int64_t> hv = to_vector(st.height_vz);
-  pr.radius_count = to_vector(st.radius_count);
-  const std::vector<std::int64_t> rv = to_vector(st.radius_vz);
-  for (std::size_t k = 0; k < hv.size(); ++k)
-    pr.height_mean_vz.push_back(pr.height_count[k] > 0 ? double(hv[k]) * profile_vz_unit / double(pr.height_count[k]) : 0.0);
-  for (std::size_t k = 0; k < rv.size(); ++k)
-    pr.radius_mean_vz.push_back(pr.radius_count[k] > 0 ? double(rv[k]) * profile_vz_unit / double(pr.radius_count[k]) : 0.0);
-  pr.conc_count = to_vector(st.conc_count);
-}
 
 template <class Real, class Drag, class Integrator, class Walls>
 RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, bool rotation) {
@@ -155,7 +95,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   res.stats_seconds = stats_seconds;
   res.bytes_per_particle += RunStatistics<Mem>::bytes_per_particle(st.layout.tracking);
   const double measured = double(nsteps - warm_steps) * s.dt;
-  collect_statistics(st, s, measured, res);
+  collect_statistics(st, s.diameter, s.density, measured, res);
 
   const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.vz_hist);
   const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.impacts.data);

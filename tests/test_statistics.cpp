@@ -1,0 +1,287 @@
+// test_statistics.cpp: the run statistics (kernels/run_statistics.hpp) against known answers:
+// a prescribed circulating trajectory gives its cycle time, residence time and circulation
+// counts; a linear velocity field gives the analytic bin means; hand-placed particles give the
+// concentration map; and the accumulators are identical on Serial and on OpenMP.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "push_harness.hpp"
+#include "run_statistics.hpp"
+#include "statistics_results.hpp"
+#include "summary.hpp"
+
+using namespace spoutflow;
+using namespace spoutflow::test;
+
+namespace {
+
+using Mem = Kokkos::DefaultExecutionSpace::memory_space;
+
+StatisticsLayout layout_for(const SpoutBedParams& g, double dt) {
+  StatisticsLayout l;
+  l.dt = dt;
+  l.z0 = g.tube_gap;
+  l.z1 = g.tube_gap + g.tube_length;
+  l.r_in = 0.5 * g.tube_inner_diameter;
+  l.r_vessel = 0.5 * g.vessel_diameter;
+  l.height = g.vessel_height;
+  return l;
+}
+
+// Puts particle positions (and v_z) into the store from the host, all active.
+template <class Mem2>
+void place(const ParticleStore<double, Mem2>& p, const std::vector<Vec3<double>>& x, const std::vector<double>& vz = {}) {
+  auto hx = Kokkos::create_mirror_view(p.x), hy = Kokkos::create_mirror_view(p.y), hz = Kokkos::create_mirror_view(p.z);
+  auto hv = Kokkos::create_mirror_view(p.vz);
+  auto st = Kokkos::create_mirror_view(p.status);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    hx(i) = x[i].x; hy(i) = x[i].y; hz(i) = x[i].z;
+    hv(i) = vz.empty() ? 0.0 : vz[i];
+    st(i) = status_active;
+  }
+  Kokkos::deep_copy(p.x, hx); Kokkos::deep_copy(p.y, hy); Kokkos::deep_copy(p.z, hz);
+  Kokkos::deep_copy(p.vz, hv); Kokkos::deep_copy(p.status, st);
+}
+
+// Where each synthetic particle is at step n (default bed: gap z < 0.015, tube 0.015..0.215
+// inside r < 0.025, fountain above 0.215).
+const Vec3<double> in_gap{0.0, 0.0, 0.008}, in_tube{0.0, 0.0, 0.1}, in_fountain{0.0, 0.0, 0.3},
+    in_annulus{0.05, 0.0, 0.1};
+// 0: period 100: gap [0,10), tube [10,40), fountain [40,50), annulus [50,100): out through the top.
+// 1: period 50: gap [0,10), tube [10,30), gap [30,50): falls back down.
+// 2: period 60: fountain [0,20), tube [20,40) (from above), gap [40,50), annulus [50,60): never enters from below.
+Vec3<double> schedule(int particle, std::int64_t n) {
+  if (particle == 0) {
+    const auto k = n % 100;
+    return k < 10 ? in_gap : k < 40 ? in_tube : k < 50 ? in_fountain : in_annulus;
+  }
+  if (particle == 1) {
+    const auto k = n % 50;
+    return k < 10 ? in_gap : k < 30 ? in_tube : in_gap;
+  }
+  const auto k = n % 60;
+  return k < 20 ? in_fountain : k < 40 ? in_tube : k < 50 ? in_gap : in_annulus;
+}
+
+}  // namespace
+
+TEST_CASE("a prescribed circulation gives its cycle time, residence time and circulation rate", "[statistics]") {
+  const SpoutBedParams g;
+  const SpoutBed<double> bed(g);
+  const double dt = 1e-3;
+  StatisticsLayout L = layout_for(g, dt);
+  L.cycle_max = 1.0;
+  L.cycle_bins = 35;       // 1/35 s bins: 0.1 s falls in bin 3, 0.05 s in bin 1 (both mid-bin)
+  L.residence_max = 0.1;
+  L.residence_bins = 28;   // 1/280 s bins: 0.03 s in bin 8, 0.02 s in bin 5
+  const std::int64_t warm = GENERATE(0, 205);   // also: nothing counted during a warm-up
+  const std::int64_t nsteps = 1000;
+  ParticleStore<double> p(3);
+  const RunStatistics<Mem> st(L, p.size(), tally::size);
+  const Kokkos::DefaultExecutionSpace exec;
+  place(p, {schedule(0, 0), schedule(1, 0), schedule(2, 0)});
+  init_tracking(exec, p, bed, st);
+  for (std::int64_t n = 1; n <= nsteps; ++n) {
+    place(p, {schedule(0, n), schedule(1, n), schedule(2, n)});
+    track_circulation(exec, p, bed, st, n, n > warm);
+  }
+  // Entries from below: particle 0 at n = 10, 110, ..., 910; particle 1 at n = 10, 60, ..., 960.
+  // With warm = 205: both from n = 210 on (8 and 16 entries).
+  const std::int64_t e0 = warm == 0 ? 10 : 8, e1 = warm == 0 ? 20 : 16;
+  // Cycles end at every entry but a particle's first (the state runs through the warm-up).
+  const std::int64_t c0 = warm == 0 ? 9 : 8, c1 = warm == 0 ? 19 : 16;
+  // Passes end at n = 40 + 100 k (top) and n = 30 + 50 k (bottom).
+  const std::int64_t p0 = warm == 0 ? 10 : 8, p1 = warm == 0 ? 20 : 16;
+  const auto e = st.events;
+  CHECK(e(ev::entries) == e0 + e1);
+  CHECK(e(ev::cycles) == c0 + c1);
+  CHECK(e(ev::cycle_steps) == 100 * c0 + 50 * c1);
+  CHECK(e(ev::passes) == p0 + p1);
+  CHECK(e(ev::pass_steps) == 30 * p0 + 20 * p1);
+  CHECK(e(ev::exits_top) == p0);
+  CHECK(e(ev::exits_bottom) == p1);
+  // Upward crossings of the top plane: particle 0 every pass; particle 2 only moves down through the tube.
+  CHECK(e(ev::transitions + zone_tube * num_zones + zone_fountain) == p0);
+  const std::int64_t from_above = warm == 0 ? 17 : 13;   // particle 2 enters the tube from the fountain at 20 + 60 k
+  CHECK(e(ev::transitions + zone_fountain * num_zones + zone_tube) == from_above);
+
+  const auto ch = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.cycle_hist);
+  const auto rh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.residence_hist);
+  for (int b = 0; b <= L.cycle_bins; ++b) CHECK(ch(b) == (b == 3 ? c0 : b == 1 ? c1 : 0));
+  for (int b = 0; b <= L.residence_bins; ++b) CHECK(rh(b) == (b == 8 ? p0 : b == 5 ? p1 : 0));
+
+  RunResult res;
+  const double measured = double(nsteps - warm) * dt;
+  collect_statistics(st, 1e-3, 2500.0, measured, res);
+  const CirculationResult& c = res.circulation;
+  CHECK(c.cycle.mean == Approx((0.1 * c0 + 0.05 * c1) / double(c0 + c1)).epsilon(1e-12));
+  CHECK(c.residence.mean == Approx((0.03 * p0 + 0.02 * p1) / double(p0 + p1)).epsilon(1e-12));
+  CHECK(c.circulation_per_s == Approx(double(p0) / measured).epsilon(1e-12));
+  const double mass = 2500.0 * M_PI * 1e-9 / 6.0;
+  CHECK(c.circulation_kg_per_s == Approx(double(p0) / measured * mass).epsilon(1e-12));
+  CHECK(c.entries_per_s == Approx(double(e0 + e1) / measured).epsilon(1e-12));
+}
+
+TEST_CASE("a linear velocity field gives the analytic bin means of the v_z profiles", "[statistics]") {
+  const SpoutBedParams g;   // tube from z = 0.015 to 0.215, r_in = 0.025, vessel radius 0.075
+  const SpoutBed<double> bed(g);
+  StatisticsLayout L = layout_for(g, 1e-3);
+  L.height_bins = 10;    // 0.02 m bins
+  L.radius_bands = 2;    // 0.1 m bands
+  L.radius_bins = 15;    // 0.005 m bins
+  const double a = 2.0, b = 5.0;       // tube: v_z = a + b z
+  const double c = -0.5, k = -1.5;     // annulus: v_z = c + k z
+  std::vector<Vec3<double>> x;
+  std::vector<double> vz;
+  const double dz = 0.02, offsets[4] = {-0.3, -0.1, 0.1, 0.3};   // symmetric about each bin centre
+  for (int j = 0; j < L.height_bins; ++j)
+    for (double o : offsets) {
+      const double z = L.z0 + (j + 0.5 + o) * dz;
+      x.push_back({0.0115, 0.0, z}); vz.push_back(a + b * z);    // radial bin 2
+      x.push_back({0.0, 0.0515, z}); vz.push_back(c + k * z);    // radial bin 10
+    }
+  ParticleStore<double> p(x.size());
+  place(p, x, vz);
+  const RunStatistics<Mem> st(L, p.size(), tally::size);
+  const Kokkos::DefaultExecutionSpace exec;
+  sample_profiles(exec, p, bed, st);
+  sample_profiles(exec, p, bed, st);   // two samples: the means stay, the counts double
+  Kokkos::fence();
+  RunResult res;
+  collect_statistics(st, 1e-3, 2500.0, 1.0, res);
+  const ProfileResult& pr = res.profiles;
+  for (int j = 0; j < L.height_bins; ++j) {
+    const double zc = L.z0 + (j + 0.5) * dz;
+    CHECK(pr.height_count[std::size_t(j)] == 8);
+    CHECK(pr.height_count[std::size_t(L.height_bins + j)] == 8);
+    CHECK(pr.height_mean_vz[std::size_t(j)] == Approx(a + b * zc).margin(1e-6));
+    CHECK(pr.height_mean_vz[std::size_t(L.height_bins + j)] == Approx(c + k * zc).margin(1e-6));
+  }
+  for (int band = 0; band < 2; ++band) {
+    const double zc = L.z0 + (band + 0.5) * 0.1;   // mean height of the band's particles
+    for (int rb = 0; rb < L.radius_bins; ++rb) {
+      const std::size_t i = std::size_t(band * L.radius_bins + rb);
+      CHECK(pr.radius_count[i] == (rb == 2 || rb == 10 ? 40 : 0));
+      if (rb == 2) CHECK(pr.radius_mean_vz[i] == Approx(a + b * zc).margin(1e-6));
+      if (rb == 10) CHECK(pr.radius_mean_vz[i] == Approx(c + k * zc).margin(1e-6));
+    }
+  }
+}
+
+TEST_CASE("the concentration map counts hand-placed particles, per cell and per cubic metre", "[statistics]") {
+  const SpoutBedParams g;   // vessel radius 0.075, height 0.6
+  const SpoutBed<double> bed(g);
+  StatisticsLayout L = layout_for(g, 1e-3);
+  L.conc_r_bins = 3;   // 0.025 m
+  L.conc_z_bins = 6;   // 0.1 m
+  std::vector<Vec3<double>> x;
+  for (int i = 0; i < 5; ++i) x.push_back({0.01, 0.001 * i, 0.05});           // cell (0, 0)
+  for (int i = 0; i < 2; ++i) x.push_back({0.02 + 0.01 * i, 0.021, 0.35});    // r = 0.029 and 0.035: cell (1, 3)
+  x.push_back({-0.05, -0.04, 0.55});                                          // r = 0.064: cell (2, 5)
+  ParticleStore<double> p(x.size());
+  place(p, x);
+  const RunStatistics<Mem> st(L, p.size(), tally::size);
+  const Kokkos::DefaultExecutionSpace exec;
+  for (int s = 0; s < 4; ++s) sample_profiles(exec, p, bed, st);
+  Kokkos::fence();
+  RunResult res;
+  res.samples = 4;
+  collect_statistics(st, 1e-3, 2500.0, 1.0, res);
+  std::map<std::pair<int, int>, std::int64_t> expect{{{0, 0}, 5}, {{1, 3}, 2}, {{2, 5}, 1}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 6; ++j) {
+      const auto it = expect.find({i, j});
+      CHECK(res.profiles.conc_count[std::size_t(i * 6 + j)] == 4 * (it == expect.end() ? 0 : it->second));
+    }
+  // The table: mean particles per sample over the annular cell volume pi (r1^2 - r0^2) dz.
+  std::string csv;
+  for (const auto& t : statistics_tables(res))
+    if (t.first == "concentration.csv") csv = t.second;
+  REQUIRE(!csv.empty());
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  CHECK(line == "r_lo_m,r_hi_m,z_lo_m,z_hi_m,cell_volume_m3,count,mean_particles,particles_per_m3");
+  int rows = 0;
+  while (std::getline(in, line)) {
+    double v[8];
+    char comma;
+    std::istringstream f(line);
+    f >> v[0];
+    for (int q = 1; q < 8; ++q) f >> comma >> v[q];
+    const int i = rows / 6, j = rows % 6;
+    const auto it = expect.find({i, j});
+    const double n = it == expect.end() ? 0.0 : double(it->second);
+    const double r0 = 0.025 * i, r1 = 0.025 * (i + 1);
+    const double vol = M_PI * (r1 * r1 - r0 * r0) * 0.1;
+    CHECK(v[4] == Approx(vol).epsilon(1e-8));
+    CHECK(v[6] == Approx(n).margin(1e-12));
+    CHECK(v[7] == Approx(n / vol).epsilon(1e-8));
+    ++rows;
+  }
+  CHECK(rows == 18);
+}
+
+#if defined(KOKKOS_ENABLE_SERIAL) && defined(KOKKOS_ENABLE_OPENMP)
+namespace {
+// Pushes a cloud through the flagship gas for `steps` steps with every statistic on, on Exec.
+template <class Exec>
+std::vector<std::vector<std::int64_t>> stats_run(const std::vector<HostParticle<double>>& init, int steps) {
+  using HMem = Kokkos::HostSpace;
+  const SpoutBedParams g;
+  const SpoutBed<double> bed(g);
+  const SpoutGas<double> gas(SpoutGasParams{0.025, 0.028, 0.075, 0.01, 0.015, 0.215, 10.0, 0.5, 30.0});
+  const auto walls = uniform_walls<double>(0.8, 0.9);
+  auto prm = params<double>(1e-3, {0, 0, -9.81});
+  ParticleStore<double, HMem> p(init.size());
+  load(p, init);
+  StatisticsLayout L = layout_for(g, 1e-3);
+  L.cycle_max = 1.0;
+  const RunStatistics<HMem> st(L, p.size(), tally::size);
+  const Exec exec;
+  init_tracking(exec, p, bed, st);
+  for (int n = 1; n <= steps; ++n) {
+    prm.step = std::uint64_t(n);
+    push_particles(exec, p, bed, gas, DragSchillerNaumann{}, IntegratorExponential{}, walls, prm, st.impacts);
+    track_circulation(exec, p, bed, st, n, true);
+    if (n % 5 == 0) {
+      st.add_zone_sample(sample_zones(exec, p, bed, st.vz_hist));
+      sample_profiles(exec, p, bed, st);
+    }
+  }
+  Kokkos::fence();
+  std::vector<std::vector<std::int64_t>> out;
+  st.for_each_view([&out](const auto& v) { out.push_back(stats_results_detail::to_vector(v)); });
+  return out;
+}
+}  // namespace
+
+TEST_CASE("run statistics are identical on Serial and on OpenMP", "[statistics][determinism]") {
+  REQUIRE(Kokkos::OpenMP().concurrency() >= 2);
+  // A bed at rest near the distributor (gap and lower annulus), which the spout picks up.
+  const SpoutBed<double> bed{SpoutBedParams{}};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<HostParticle<double>> init;
+  while (init.size() < 2000) {
+    const Vec3<double> x{0.075 * U(rng), 0.075 * U(rng), 0.03 + 0.03 * U(rng)};
+    if (bed.phi(x) > 0.5e-3 * 1.01) init.push_back({x, {0.0, 0.0, 0.0}, 1e-3});
+  }
+  const auto a = stats_run<Kokkos::Serial>(init, 800);
+  const auto b = stats_run<Kokkos::OpenMP>(init, 800);
+  REQUIRE(a.size() == b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) CHECK(a[k] == b[k]);
+  // The comparison covered real events: entries, completed passes, profile samples.
+  const auto& events = a[2];
+  CHECK(events[ev::entries] > 100);
+  CHECK(events[ev::passes] > 50);
+  CHECK(events[ev::exits_top] > 50);   // (cycles take longer than this run: the prescribed-circulation test covers them)
+  std::int64_t conc = 0;
+  for (auto v : a[12]) conc += v;
+  CHECK(conc > 0);
+}
+#endif
