@@ -230,14 +230,17 @@ void track_circulation(const Exec& exec, const ParticleStore<Real, Mem>& p, cons
     for (int k = 0; k < ev::size; ++k) st.events(k) += out.v[k];
 }
 
-// One sample of the v_z profiles and the concentration map.
+// One sample of the v_z profiles and the concentration map. ScatterViews: thread-private copies
+// on the host backends (no atomics in the loop), atomics on GPUs; integer adds either way.
 template <class Exec, class Real, class Mem>
 void sample_profiles(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
                      const RunStatistics<Mem>& st) {
   if (!st.layout.profiles) return;
+  using Grid = Kokkos::View<std::int64_t**, Mem>;
+  using Scatter = compat::ScatterView<std::int64_t**, typename Grid::array_layout, Exec>;
   const auto x = p.x, y = p.y, z = p.z, vz = p.vz;
   const auto status = p.status;
-  const auto hc = st.height_count, hv = st.height_vz, rc = st.radius_count, rv = st.radius_vz, cc = st.conc_count;
+  Scatter hc(st.height_count), hv(st.height_vz), rc(st.radius_count), rv(st.radius_vz), cc(st.conc_count);
   const StatisticsLayout L = st.layout;
   const double tube_len = L.z1 - L.z0;
   auto kernel = KOKKOS_LAMBDA(const std::size_t i) {
@@ -246,22 +249,34 @@ void sample_profiles(const Exec& exec, const ParticleStore<Real, Mem>& p, const 
     const int zn = bed.zone(q);
     const double zz = double(q.z);
     const double r = kmath::sqrt(double(q.x) * double(q.x) + double(q.y) * double(q.y));
-    const std::int64_t w = to_fixed(vz(i), profile_vz_unit);
     if (zn == zone_tube || zn == zone_annulus) {
+      const std::int64_t w = to_fixed(vz(i), profile_vz_unit);
       const int row = zn == zone_tube ? profile_tube : profile_annulus;
       const int hb = stats_detail::bin_of(zz, L.z0, tube_len / L.height_bins, L.height_bins);
-      Kokkos::atomic_add(&hc(row, hb), std::int64_t(1));
-      Kokkos::atomic_add(&hv(row, hb), w);
+      auto hca = hc.access();
+      auto hva = hv.access();
+      hca(row, hb) += 1;
+      hva(row, hb) += w;
       const int band = stats_detail::bin_of(zz, L.z0, tube_len / L.radius_bands, L.radius_bands);
       const int rb = stats_detail::bin_of(r, 0.0, L.r_vessel / L.radius_bins, L.radius_bins);
-      Kokkos::atomic_add(&rc(band, rb), std::int64_t(1));
-      Kokkos::atomic_add(&rv(band, rb), w);
+      auto rca = rc.access();
+      auto rva = rv.access();
+      rca(band, rb) += 1;
+      rva(band, rb) += w;
     }
     const int cr = stats_detail::bin_of(r, 0.0, L.r_vessel / L.conc_r_bins, L.conc_r_bins);
     const int cz = stats_detail::bin_of(zz, 0.0, L.height / L.conc_z_bins, L.conc_z_bins);
-    Kokkos::atomic_add(&cc(cr, cz), std::int64_t(1));
+    auto cca = cc.access();
+    cca(cr, cz) += 1;
   };
   Kokkos::parallel_for("spoutflow::stats::sample_profiles", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel);
+  // contribute() takes non-const Views; these copies share the data.
+  Grid t0 = st.height_count, t1 = st.height_vz, t2 = st.radius_count, t3 = st.radius_vz, t4 = st.conc_count;
+  compat::contribute(t0, hc);
+  compat::contribute(t1, hv);
+  compat::contribute(t2, rc);
+  compat::contribute(t3, rv);
+  compat::contribute(t4, cc);
 }
 
 }  // namespace spoutflow

@@ -2,7 +2,9 @@
 // (gas sampling, drag, gravity, integration, wall impacts, statistics sampling), through the
 // same run_scene() users call. Two tables: 1e5..1e7 particles in float and double; then each
 // wall-impact model at a fixed N, its cost relative to fixed coefficients.
-//   spoutflow_bench_push [SCENE] [--max-n N] [--reps R] [--models-n N] [--models-time T]
+// A third table: the cost of the run statistics (kernels/run_statistics.hpp) at --models-n
+// particles, all off vs tracking only vs tracking and profiles, the three interleaved per rep.
+//   spoutflow_bench_push [SCENE] [--max-n N] [--reps R] [--models-n N] [--models-time T] [--stats-only]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -20,14 +22,16 @@ int main(int argc, char** argv) {
   int reps = 3;
   long long models_n = 100000;
   double models_time = 0.3;   // s simulated: particles circulate, so the wall mix is the flagship's
+  bool stats_only = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--max-n") && i + 1 < argc) max_n = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--models-n") && i + 1 < argc) models_n = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--models-time") && i + 1 < argc) models_time = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--stats-only")) stats_only = true;
     else if (argv[i][0] != '-') scene_path = argv[i];
     else if (std::strncmp(argv[i], "--kokkos", 8) != 0) {
-      std::fprintf(stderr, "usage: spoutflow_bench_push [SCENE] [--max-n N] [--reps R] [--models-n N] [--models-time T] [--kokkos-...]\n");
+      std::fprintf(stderr, "usage: spoutflow_bench_push [SCENE] [--max-n N] [--reps R] [--models-n N] [--models-time T] [--stats-only] [--kokkos-...]\n");
       return 2;
     }
   }
@@ -43,7 +47,7 @@ int main(int argc, char** argv) {
     std::printf("| %10s | %9s | %6s | %16s | %12s | %12s | %10s |\n", "particles", "precision", "steps", "particle-steps/s",
                 "ns/p-step", "B/particle", "MiB");
     std::printf("|-----------:|----------:|-------:|-----------------:|-------------:|-------------:|-----------:|\n");
-    for (long long n = 100000; n <= max_n; n *= 10) {
+    for (long long n = 100000; n <= max_n && !stats_only; n *= 10) {
       for (const auto prec : {spoutflow::Precision::float32, spoutflow::Precision::float64}) {
         spoutflow::Scene s = base;
         s.count = n;
@@ -68,6 +72,7 @@ int main(int argc, char** argv) {
       }
     }
 
+    if (!stats_only) {
     std::printf("\n# wall-impact models: %lld particles, %.3g s simulated from the bed start, median of %d\n", models_n,
                 models_time, reps);
     std::printf("| %-17s | %9s | %16s | %14s | %12s | %12s |\n", "wall model", "precision", "particle-steps/s",
@@ -102,6 +107,45 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       }
     }
+    }
+
+    // The statistics: the same runs with [statistics] switched off and on, interleaved so that
+    // a noisy machine affects each configuration alike.
+    std::printf("\n# run statistics: %lld particles, %.3g s simulated, sample_interval %g s, median of %d (interleaved)\n",
+                models_n, models_time, base.sample_interval, reps);
+    std::printf("| %-22s | %16s | %14s | %16s | %12s |\n", "statistics", "particle-steps/s", "cost vs off",
+                "stats share wall", "B/particle");
+    std::printf("|:-----------------------|-----------------:|---------------:|-----------------:|-------------:|\n");
+    const char* names[3] = {"off", "tracking", "tracking + profiles"};
+    std::vector<double> rates[3], shares[3];
+    std::uint64_t bpp[3] = {0, 0, 0};
+    for (int r = 0; r < reps; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        spoutflow::Scene s = base;
+        s.count = models_n;
+        s.steps = 0;
+        s.duration = models_time;
+        s.warmup = 0.0;
+        s.statistics.tracking = c >= 1;
+        s.statistics.profiles = c >= 2;
+        spoutflow::RunOptions o;
+        o.quiet = true;
+        const auto res = spoutflow::run_scene(s, o);
+        rates[c].push_back(res.particle_steps_per_second);
+        shares[c].push_back(res.stats_seconds / res.wall_seconds);
+        bpp[c] = res.bytes_per_particle;
+      }
+    }
+    double off = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      std::sort(rates[c].begin(), rates[c].end());
+      std::sort(shares[c].begin(), shares[c].end());
+      const double med = rates[c][rates[c].size() / 2];
+      if (c == 0) off = med;
+      std::printf("| %-22s | %16.4g | %13.3fx | %15.1f%% | %12llu |\n", names[c], med, off / med,
+                  100.0 * shares[c][shares[c].size() / 2], (unsigned long long)bpp[c]);
+    }
+    std::printf("(stats share: wall-clock share of all statistics kernels, the existing per-zone sampling included)\n");
   }
   return 0;
 }

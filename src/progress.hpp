@@ -1,5 +1,5 @@
 // progress.hpp: the progress line of long runs: simulated time, percent, throughput and ETA,
-// redrawn in place on a terminal, as plain periodic lines otherwise (logs, CI).
+// redrawn in place with a bar on a terminal, as plain periodic lines otherwise (logs, CI).
 #pragma once
 #include <cstdint>
 #include <cstdio>
@@ -21,12 +21,19 @@ class Progress {
     const double frac = t_end_ > 0 ? t / t_end_ : 1.0;
     const double rate = elapsed > 0 ? double(steps) * double(particles_) / elapsed : 0.0;
     const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
-    std::fprintf(stderr, "%s[spoutflow] t = %.4f / %.4f s  %5.1f %%  %.3g particle-steps/s  ETA %s%s",
-                 tty_ ? "\r" : "", t, t_end_, 100.0 * frac, rate, clock(eta).c_str(), tty_ && !last ? "   " : "\n");
+    std::fprintf(stderr, "%s[spoutflow] %st = %.4f / %.4f s  %5.1f %%  %.3g particle-steps/s  ETA %s%s",
+                 tty_ ? "\r" : "", tty_ ? bar(frac).c_str() : "", t, t_end_, 100.0 * frac, rate, clock(eta).c_str(),
+                 tty_ && !last ? "   " : "\n");
     std::fflush(stderr);
   }
 
  private:
+  // "[########            ] " on a terminal only (logs keep the plain line).
+  static std::string bar(double frac) {
+    constexpr int width = 20;
+    const int filled = frac <= 0 ? 0 : frac >= 1 ? width : int(frac * width);
+    return "[" + std::string(std::size_t(filled), '#') + std::string(std::size_t(width - filled), ' ') + "] ";
+  }
   static std::string clock(double s) {
     char buf[32];
     const long v = long(s + 0.5);

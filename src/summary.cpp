@@ -68,6 +68,7 @@ std::string summary_json(const RunResult& r) {
   o << "  \"dt_s\": " << num(r.dt) << ",\n  \"simulated_time_s\": " << num(r.simulated_time) << ",\n";
   o << "  \"warmup_s\": " << num(r.warmup) << ",\n  \"statistics_samples\": " << r.samples << ",\n";
   o << "  \"wall_clock_s\": " << num(r.wall_seconds) << ",\n";
+  o << "  \"statistics_wall_clock_s\": " << num(r.stats_seconds) << ",\n";
   o << "  \"particle_steps_per_s\": " << num(r.particle_steps_per_second) << ",\n";
   o << "  \"bytes_per_particle\": " << r.bytes_per_particle << ",\n";
   o << "  \"fates\": {\"active\": " << r.active << ", \"error\": " << r.errors << "},\n";

@@ -25,3 +25,17 @@ add_test(NAME cli.bad_particles COMMAND ${_cli} run ${PROJECT_SOURCE_DIR}/scenes
 set_tests_properties(cli.bad_particles PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.small_run COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${PROJECT_SOURCE_DIR}/scenes/wurster.toml
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-small -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_small_run.cmake)
+set_tests_properties(cli.small_run PROPERTIES FIXTURES_SETUP small_run_output)
+
+# tools/plot_run.py on the small run's output, headless. Debian's python3 has the packages
+# tools/bootstrap.sh installs (python3-numpy, -matplotlib, -h5py); skipped (77) without them.
+find_program(SPOUTFLOW_PLOT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SPOUTFLOW_PLOT_PYTHON)
+  find_program(SPOUTFLOW_PLOT_PYTHON NAMES python3)
+endif()
+if(SPOUTFLOW_PLOT_PYTHON)
+  add_test(NAME plot.small_run
+           COMMAND ${SPOUTFLOW_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py ${PROJECT_SOURCE_DIR}/tools/plot_run.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli-small/t2 ${CMAKE_CURRENT_BINARY_DIR}/plot-small)
+  set_tests_properties(plot.small_run PROPERTIES FIXTURES_REQUIRED small_run_output SKIP_RETURN_CODE 77)
+endif()

@@ -1,5 +1,6 @@
 # cli_small_run.cmake: the CLI end to end on a small flagship run: exit code 0, a summary.json,
-# particles moving up in the draft tube, and the same statistics on 1 and 2 threads.
+# particles moving up in the draft tube and circulating through it, and the same statistics
+# (summary.json and every CSV table) on 1 and 2 threads.
 # Invoked by CTest with -DCLI=... -DSCENE=... -DOUT=...
 foreach(threads 1 2)
   execute_process(COMMAND ${CLI} run ${SCENE} --particles 3000 --time 0.6 --warmup 0.3 --threads ${threads} --quiet
@@ -13,10 +14,26 @@ foreach(threads 1 2)
   endif()
   file(READ ${OUT}/t${threads}/summary.json json${threads})
   # drop the lines that legitimately differ: timing, throughput and thread count
-  string(REGEX REPLACE "\"(wall_clock_s|particle_steps_per_s|threads)\": [^,\n]*,?" "" stats${threads} "${json${threads}}")
+  string(REGEX REPLACE "\"(wall_clock_s|statistics_wall_clock_s|particle_steps_per_s|threads)\": [^,\n]*,?" "" stats${threads} "${json${threads}}")
 endforeach()
 if(NOT stats1 STREQUAL stats2)
   message(FATAL_ERROR "statistics differ between 1 and 2 threads:\n--- 1 thread\n${stats1}\n--- 2 threads\n${stats2}")
+endif()
+# Every table of the statistics exists and is the same on 1 and 2 threads.
+foreach(table zones impacts vz_histogram profile_height profile_radius concentration cycle_time residence_time circulation)
+  if(NOT EXISTS ${OUT}/t1/${table}.csv)
+    message(FATAL_ERROR "no ${table}.csv in ${OUT}/t1")
+  endif()
+  file(READ ${OUT}/t1/${table}.csv csv1)
+  file(READ ${OUT}/t2/${table}.csv csv2)
+  if(NOT csv1 STREQUAL csv2)
+    message(FATAL_ERROR "${table}.csv differs between 1 and 2 threads")
+  endif()
+endforeach()
+string(JSON rate GET "${json2}" circulation circulation_rate_particles_per_s)
+string(JSON passes GET "${json2}" circulation residence_time_tube count)
+if(NOT rate GREATER 0 OR NOT passes GREATER 0)
+  message(FATAL_ERROR "no circulation through the draft tube recorded: rate ${rate} 1/s, ${passes} passes")
 endif()
 string(JSON tube_vz GET "${json2}" zones draft_tube mean_vz_m_per_s)
 string(JSON ann_vz GET "${json2}" zones annulus mean_vz_m_per_s)

@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""CTest driver for tools/plot_run.py: plots a small run's output (made by cli.small_run) headless,
+with a synthetic HDF5 snapshot added to a copy of it so the side view is drawn too, and checks
+that every PNG exists and is non-empty; then that a folder which is not a spoutflow output is
+refused with exit code 2 and a message. Exit 77 (CTest: skipped) when numpy, matplotlib or h5py
+is missing.
+  plot_run_test.py PLOT_SCRIPT RUN_OUTPUT WORK_DIR
+"""
+import os
+import shutil
+import subprocess
+import sys
+
+script, run_out, work = sys.argv[1:4]
+try:
+    import numpy as np
+    import matplotlib  # noqa: F401
+    import h5py
+except ImportError as e:
+    print(f"skipped: {e} (apt-get install python3-numpy python3-matplotlib python3-h5py)")
+    sys.exit(77)
+
+if not os.path.isfile(os.path.join(run_out, "summary.json")):
+    sys.exit(f"no summary.json in {run_out}: cli.small_run must run first")
+shutil.rmtree(work, ignore_errors=True)
+out = os.path.join(work, "run")
+shutil.copytree(run_out, out)
+os.makedirs(os.path.join(out, "snapshots"))
+rng = np.random.default_rng(1)
+for step, t in ((100, 0.05), (1200, 0.6)):   # the plot must use the last one
+    with h5py.File(os.path.join(out, "snapshots", f"particles_{step:06d}.h5"), "w") as f:
+        n = 500
+        g = f.create_group("particles")
+        for k, v in (("x", rng.uniform(-0.07, 0.07, n)), ("y", rng.uniform(-0.07, 0.07, n)), ("z", rng.uniform(0, 0.6, n)),
+                     ("vx", rng.normal(0, 0.1, n)), ("vy", rng.normal(0, 0.1, n)), ("vz", rng.normal(0, 1, n))):
+            g.create_dataset(k, data=v.astype("f8"))
+        g.create_dataset("id", data=np.arange(n, dtype="i8"))
+        g.create_dataset("zone", data=np.zeros(n, dtype="i1"))
+        g.create_dataset("last_wall", data=np.full(n, -1, dtype="i1"))
+        f.attrs["time"] = t
+
+env = dict(os.environ, MPLBACKEND="Agg")
+env.pop("DISPLAY", None)
+r = subprocess.run([sys.executable, script, out], capture_output=True, text=True, env=env)
+print(r.stdout, r.stderr)
+if r.returncode != 0:
+    sys.exit(f"plot_run.py failed with exit code {r.returncode}")
+expected = ["vz_profiles.png", "vz_distributions.png", "cycle_time.png", "residence_time.png", "impacts.png",
+            "concentration.png", "snapshot_side_view.png"]
+for name in expected:
+    p = os.path.join(out, "plots", name)
+    if not os.path.isfile(p) or os.path.getsize(p) < 1000:
+        sys.exit(f"{p}: missing or empty")
+    with open(p, "rb") as f:
+        if f.read(8) != b"\x89PNG\r\n\x1a\n":
+            sys.exit(f"{p}: not a PNG")
+# Not an output folder: exit code 2 and a message naming the folder.
+bad = subprocess.run([sys.executable, script, work], capture_output=True, text=True, env=env)
+if bad.returncode != 2 or "not a spoutflow output folder" not in bad.stderr:
+    sys.exit(f"a non-output folder gave exit {bad.returncode}: {bad.stderr}")
+# --help works
+h = subprocess.run([sys.executable, script, "--help"], capture_output=True, text=True, env=env)
+if h.returncode != 0 or "OUTDIR" not in h.stdout:
+    sys.exit("--help failed")
+print("plots:", ", ".join(expected))

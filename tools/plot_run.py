@@ -1,0 +1,265 @@
+#!/usr/bin/env python3
+"""Plots of a spoutflow run: turns an output folder (summary.json and the CSV tables that
+`spoutflow run` writes) into PNG files.
+
+  python3 tools/plot_run.py OUTDIR [--out PLOTDIR] [--dpi N]
+
+Writes into PLOTDIR (default OUTDIR/plots):
+  vz_profiles.png          mean vertical velocity over height (draft tube, annulus) and over radius per height band
+  vz_distributions.png     v_z histogram per zone
+  cycle_time.png           cycle (circulation) time histogram, with mean and median
+  residence_time.png       draft-tube residence time per pass
+  impacts.png              impact angle and normal-speed histograms per wall
+  concentration.png        time-averaged particle number per m^3 on the r-z grid
+  snapshot_side_view.png   x-z side view of the last HDF5 snapshot (OUTDIR/snapshots/particles_NNNNNN.h5),
+                           coloured by speed; skipped with a note when there is none
+
+Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib), and h5py
+(python3-h5py) for the snapshot view only. Runs headless (Agg backend).
+Exit codes: 0 done, 2 not a spoutflow output folder or bad arguments, 3 missing Python packages.
+"""
+import argparse
+import csv
+import glob
+import json
+import math
+import os
+import sys
+
+
+def fail(msg, code=2):
+    print(f"plot_run.py: {msg}", file=sys.stderr)
+    sys.exit(code)
+
+
+def read_csv(path):
+    """Rows of a CSV file as a list of dicts; numbers converted to float where they parse."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    out = []
+    for r in rows:
+        d = {}
+        for k, v in r.items():
+            try:
+                d[k] = float(v)
+            except (TypeError, ValueError):
+                d[k] = v
+        out.append(d)
+    return out
+
+
+def column(rows, name):
+    return [r[name] for r in rows]
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(
+        prog="plot_run.py",
+        description="Turn a spoutflow output folder (summary.json + CSV tables) into PNG plots: v_z profiles, "
+        "v_z distributions, cycle- and residence-time histograms, per-wall impact histograms, the r-z "
+        "concentration map and, when an HDF5 snapshot exists, an x-z side view of the particles.",
+        epilog="Example: python3 tools/plot_run.py spoutflow-out   (PNGs go to spoutflow-out/plots)",
+    )
+    ap.add_argument("outdir", metavar="OUTDIR", help="output folder of `spoutflow run` (has summary.json)")
+    ap.add_argument("--out", metavar="PLOTDIR", help="folder for the PNGs (default: OUTDIR/plots)")
+    ap.add_argument("--dpi", type=int, default=110, help="resolution of the PNGs (default: 110)")
+    args = ap.parse_args(argv)
+
+    outdir = args.outdir
+    summary_path = os.path.join(outdir, "summary.json")
+    if not os.path.isdir(outdir):
+        fail(f"{outdir}: no such folder")
+    if not os.path.isfile(summary_path):
+        fail(f"{outdir}: not a spoutflow output folder (no summary.json; run `spoutflow run SCENE --out {outdir}` first)")
+    try:
+        with open(summary_path) as f:
+            summary = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{summary_path}: not readable as JSON ({e})")
+    if not isinstance(summary, dict) or "spoutflow_version" not in summary:
+        fail(f"{summary_path}: not a spoutflow summary (no spoutflow_version)")
+
+    try:
+        import numpy as np
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib.colors import LogNorm
+    except ImportError as e:
+        fail(f"needs numpy and matplotlib ({e}); on Debian: apt-get install python3-numpy python3-matplotlib "
+             f"python3-h5py (this is {sys.executable})", code=3)
+
+    plotdir = args.out or os.path.join(outdir, "plots")
+    os.makedirs(plotdir, exist_ok=True)
+    written = []
+    title = f"{summary.get('scene', '?')}  ({summary.get('particles', '?')} particles, " \
+            f"{summary.get('simulated_time_s', 0):.3g} s)"
+
+    def save(fig, name):
+        path = os.path.join(plotdir, name)
+        fig.savefig(path, dpi=args.dpi)
+        plt.close(fig)
+        written.append(path)
+
+    def table(name):
+        path = os.path.join(outdir, name)
+        return read_csv(path) if os.path.isfile(path) else None
+
+    # v_z profiles over height and radius
+    hp, rp = table("profile_height.csv"), table("profile_radius.csv")
+    if hp and rp:
+        fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
+        zc = [0.5 * (r["z_lo_m"] + r["z_hi_m"]) for r in hp]
+        for zone, col in (("tube", "C3"), ("annulus", "C0")):
+            v = [r[f"{zone}_vz_mean_m_per_s"] if r[f"{zone}_count"] > 0 else math.nan for r in hp]
+            ax[0].plot(v, zc, "o-", color=col, ms=3, label="draft tube" if zone == "tube" else "annulus")
+        ax[0].axvline(0, color="k", lw=0.5)
+        ax[0].set_xlabel("mean $v_z$ (m/s)")
+        ax[0].set_ylabel("height z (m)")
+        ax[0].set_title("vertical velocity over height")
+        ax[0].legend()
+        for band in sorted({int(r["band"]) for r in rp}):
+            rows = [r for r in rp if int(r["band"]) == band]
+            rc = [0.5 * (r["r_lo_m"] + r["r_hi_m"]) * 1e3 for r in rows]
+            v = [r["vz_mean_m_per_s"] if r["count"] > 0 else math.nan for r in rows]
+            ax[1].plot(rc, v, "o-", ms=3, label=f"z {rows[0]['z_lo_m']:.3f}-{rows[0]['z_hi_m']:.3f} m")
+        ax[1].axhline(0, color="k", lw=0.5)
+        ax[1].set_xlabel("radius r (mm)")
+        ax[1].set_ylabel("mean $v_z$ (m/s)")
+        ax[1].set_title("vertical velocity over radius (height bands)")
+        ax[1].legend(fontsize=8)
+        fig.suptitle(title, fontsize=9)
+        fig.tight_layout()
+        save(fig, "vz_profiles.png")
+    else:
+        print("plot_run.py: note: no profile tables (statistics.profiles = \"off\"?): vz_profiles.png skipped")
+
+    # v_z distributions per zone
+    vh = table("vz_histogram.csv")
+    if vh:
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        lo = np.array(column(vh, "vz_lo_m_per_s"))
+        hi = np.array(column(vh, "vz_hi_m_per_s"))
+        inner = np.isfinite(lo) & np.isfinite(hi)
+        centre = 0.5 * (lo[inner] + hi[inner])
+        width = hi[inner] - lo[inner]
+        for zone in ("draft_tube", "annulus", "gap", "fountain"):
+            n = np.array(column(vh, f"{zone}_count"))[inner]
+            if n.sum() > 0:
+                ax.plot(centre, n / (n.sum() * width), label=zone.replace("_", " "), lw=1)
+        ax.set_xlabel("$v_z$ (m/s)")
+        ax.set_ylabel("probability density (s/m)")
+        ax.set_title("vertical particle velocity per zone")
+        ax.legend()
+        fig.suptitle(title, fontsize=9)
+        fig.tight_layout()
+        save(fig, "vz_distributions.png")
+
+    # cycle and residence time histograms
+    circ = summary.get("circulation", {})
+    for name, key, label in (("cycle_time", "cycle_time", "cycle (circulation) time"),
+                             ("residence_time", "residence_time_tube", "residence time per pass in the draft tube")):
+        rows = table(f"{name}.csv")
+        if not rows:
+            print(f"plot_run.py: note: no {name}.csv (statistics.tracking = \"off\"?): {name}.png skipped")
+            continue
+        lo = np.array(column(rows, f"{name}_lo_s"))
+        hi = np.array(column(rows, f"{name}_hi_s"))
+        n = np.array(column(rows, "count"))
+        w = lo[1] - lo[0] if len(lo) > 1 else 1.0
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        ax.bar(lo, n, width=w, align="edge", color="C2", edgecolor="none")
+        info = circ.get(key, {})
+        if info.get("count", 0) > 0:
+            ax.axvline(info["mean_s"], color="k", ls="--", label=f"mean {info['mean_s']:.3g} s")
+            ax.axvline(info["median_s"], color="C3", ls=":", label=f"median {info['median_s']:.3g} s")
+            ax.legend()
+        if n[-1] > 0:
+            ax.text(0.98, 0.95, f"{int(n[-1])} above {lo[-1]:.3g} s", transform=ax.transAxes, ha="right", va="top")
+        ax.set_xlabel(f"{label} (s)")
+        ax.set_ylabel("count")
+        ax.set_title(f"{label}: {int(n.sum())} events")
+        if n.sum() == 0:
+            ax.text(0.5, 0.5, "none completed in this run", transform=ax.transAxes, ha="center")
+        fig.suptitle(title, fontsize=9)
+        fig.tight_layout()
+        save(fig, f"{name}.png")
+
+    # impact histograms per wall
+    imp = table("impacts.csv")
+    if imp:
+        walls = [r for r in imp if r["impacts"] > 0] or imp
+        fig, ax = plt.subplots(2, len(walls), figsize=(3.2 * len(walls), 6), squeeze=False)
+        angle_cols = [k for k in imp[0] if k.startswith("angle_") and k.endswith("_deg")]
+        speed_cols = [k for k in imp[0] if k.startswith("speed_") and k.endswith("_m_per_s")]
+        for j, r in enumerate(walls):
+            a_lo = [float(k.split("_")[1]) for k in angle_cols]
+            ax[0][j].bar(a_lo, [r[k] for k in angle_cols], width=a_lo[1] - a_lo[0], align="edge", color="C1")
+            ax[0][j].set_title(f"{r['wall']} ({r['model']}): {int(r['impacts'])}", fontsize=9)
+            ax[0][j].set_xlabel("impact angle (deg)")
+            s_lo = [float(k.split("_")[1]) for k in speed_cols]
+            ax[1][j].bar(s_lo, [r[k] for k in speed_cols], width=s_lo[1] - s_lo[0], align="edge", color="C4")
+            ax[1][j].set_xlabel("normal impact speed (m/s)")
+        ax[0][0].set_ylabel("impacts")
+        ax[1][0].set_ylabel("impacts")
+        fig.suptitle(title + "  (last speed bin open-ended)", fontsize=9)
+        fig.tight_layout()
+        save(fig, "impacts.png")
+
+    # r-z concentration map
+    cm = table("concentration.csv")
+    if cm:
+        r_edges = sorted({r["r_lo_m"] for r in cm} | {r["r_hi_m"] for r in cm})
+        z_edges = sorted({r["z_lo_m"] for r in cm} | {r["z_hi_m"] for r in cm})
+        nr, nz = len(r_edges) - 1, len(z_edges) - 1
+        grid = np.array(column(cm, "particles_per_m3")).reshape(nr, nz).T   # rows r-major in the table
+        fig, ax = plt.subplots(figsize=(5, 8))
+        positive = grid[grid > 0]
+        norm = LogNorm(vmin=positive.min(), vmax=positive.max()) if positive.size else None
+        mesh = ax.pcolormesh(np.array(r_edges) * 1e3, np.array(z_edges), np.ma.masked_less_equal(grid, 0), norm=norm,
+                             cmap="viridis", shading="flat")
+        fig.colorbar(mesh, ax=ax, label="particles per m$^3$ (time average)")
+        ax.set_xlabel("radius r (mm)")
+        ax.set_ylabel("height z (m)")
+        ax.set_title("particle concentration (r-z)")
+        fig.suptitle(title, fontsize=8)
+        fig.tight_layout()
+        save(fig, "concentration.png")
+    else:
+        print("plot_run.py: note: no concentration.csv: concentration.png skipped")
+
+    # side view of the last snapshot
+    snaps = sorted(glob.glob(os.path.join(outdir, "snapshots", "particles_[0-9][0-9][0-9][0-9][0-9][0-9].h5")))
+    if not snaps:
+        print(f"plot_run.py: note: no HDF5 snapshot in {os.path.join(outdir, 'snapshots')}: side view skipped")
+    else:
+        try:
+            import h5py
+        except ImportError:
+            print("plot_run.py: note: h5py is not installed (python3-h5py): side view skipped")
+            h5py = None
+        if h5py is not None:
+            path = snaps[-1]
+            with h5py.File(path, "r") as f:
+                p = f["particles"]
+                x, z = np.asarray(p["x"]), np.asarray(p["z"])
+                speed = np.sqrt(np.asarray(p["vx"]) ** 2 + np.asarray(p["vy"]) ** 2 + np.asarray(p["vz"]) ** 2)
+                t = float(f.attrs.get("time", float("nan")))
+            fig, ax = plt.subplots(figsize=(5, 8))
+            sc = ax.scatter(x * 1e3, z, c=speed, s=1.0, cmap="plasma", linewidths=0)
+            fig.colorbar(sc, ax=ax, label="speed (m/s)")
+            ax.set_xlabel("x (mm)")
+            ax.set_ylabel("z (m)")
+            ax.set_aspect("auto")
+            ax.set_title(f"side view, t = {t:.4g} s ({os.path.basename(path)}, {x.size} particles)", fontsize=8)
+            fig.tight_layout()
+            save(fig, "snapshot_side_view.png")
+
+    for w in written:
+        print(w)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
