@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "push_harness.hpp"
+#include "scene.hpp"
 #include "run_statistics.hpp"
 #include "statistics_results.hpp"
 #include "summary.hpp"
@@ -285,3 +286,33 @@ TEST_CASE("run statistics are identical on Serial and on OpenMP", "[statistics][
   CHECK(conc > 0);
 }
 #endif
+
+TEST_CASE("the [statistics] table: defaults, ranges and misspelt keys", "[statistics][scene]") {
+  using Catch::Matchers::Contains;
+  const Scene d = parse_scene("", "x.toml");
+  CHECK(d.statistics.tracking);
+  CHECK(d.statistics.profiles);
+  CHECK(d.statistics.height_bins == 40);
+  CHECK(d.statistics.cycle_time_max == 10.0);
+  const Scene s = parse_scene("[statistics]\ntracking = \"off\"\nheight_bins = 7\ncycle_time_max = 3.5\n", "x.toml");
+  CHECK(!s.statistics.tracking);
+  CHECK(s.statistics.profiles);
+  CHECK(s.statistics.height_bins == 7);
+  CHECK(s.statistics.cycle_time_max == 3.5);
+  auto message = [](const char* text) {
+    try {
+      (void)parse_scene(text, "bad.toml");
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK_THAT(message("[statistics]\nradius_bins = 0\n"),
+             Contains("bad.toml:2:1: statistics.radius_bins = 0: must be >= 1 and <= 10000"));
+  CHECK_THAT(message("[statistics]\nheight_bin = 3\n"), Contains("did you mean \"height_bins\""));
+  CHECK_THAT(message("[statistics]\nprofiles = \"yes\"\n"), Contains("must be one of \"off\", \"on\""));
+  CHECK_THAT(message("[run]\ndt = 1e-3\n[statistics]\nresidence_time_max = 1e-3\n"),
+             Contains("residence_time_max must be > dt"));
+  CHECK_THAT(message("[run]\ndt = 1e-9\nsteps = 3000000000\n"), Contains("32 bits"));
+  CHECK(message("[run]\ndt = 1e-9\nsteps = 3000000000\n[statistics]\ntracking = \"off\"\n") == "accepted");
+}
