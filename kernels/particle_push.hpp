@@ -53,9 +53,9 @@ using PushTally = IntArray<tally::size>;
 namespace push_detail {
 
 template <bool Rotation, class Exec, class Real, class Mem, class Drag, class Integrator, class Gas, class Walls,
-          class Recorder>
+          class Recorder, class Tracker>
 PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed, const Gas& gas,
-               const Drag& drag, const Walls& walls, const Recorder& rec, const PushParams<Real>& prm) {
+               const Drag& drag, const Walls& walls, const Recorder& rec, const Tracker& trk, const PushParams<Real>& prm) {
   static_assert(Kokkos::SpaceAccessibility<Exec, Mem>::accessible, "particles must live where they are pushed");
   using Segment = typename Integrator::template segment<Real>;
   const auto x = p.x, y = p.y, z = p.z, vx = p.vx, vy = p.vy, vz = p.vz, dia = p.d;
@@ -168,6 +168,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutB
     }
     x(i) = xs.x; y(i) = xs.y; z(i) = xs.z;
     vx(i) = vend.x; vy(i) = vend.y; vz(i) = vend.z;
+    trk(i, xs);   // statistics hook on the end-of-step position (run_statistics.hpp; a no-op by default)
     if (Rotation) {
       w = w * kmath::exp(-spin_rate * t_end);
       wx(i) = w.x; wy(i) = w.y; wz(i) = w.z;
@@ -180,19 +181,27 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutB
 
 }  // namespace push_detail
 
+// A push hook that does nothing (the default of push_particles).
+struct NoPushHook {
+  template <class Real>
+  KOKKOS_INLINE_FUNCTION void operator()(std::size_t, const Vec3<Real>&) const {}
+};
+
 // One time step for all particles. Spin is tracked only when the particles carry it (a wall
 // model with friction is in the scene) and the wall type can change it; otherwise the kernel
-// is instantiated without a single spin operation.
+// is instantiated without a single spin operation. `hook(i, x)` is called inside the kernel for
+// every particle still active after the step, with its new position (the circulation tracker of
+// run_statistics.hpp, so that it needs no second pass over the particles).
 template <class Exec, class Real, class Mem, class Drag, class Integrator, class Gas, class Walls,
-          class Recorder = NoImpactRecorder>
+          class Recorder = NoImpactRecorder, class Hook = NoPushHook>
 PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
                          const Gas& gas, const Drag& drag, const Integrator& /*integrator*/, const Walls& walls,
-                         const PushParams<Real>& prm, const Recorder& rec = Recorder()) {
+                         const PushParams<Real>& prm, const Recorder& rec = Recorder(), const Hook& hook = Hook()) {
   if constexpr (Walls::can_spin) {
     if (p.has_rotation())
-      return push_detail::push<true, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, prm);
+      return push_detail::push<true, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, hook, prm);
   }
-  return push_detail::push<false, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, prm);
+  return push_detail::push<false, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, hook, prm);
 }
 
 }  // namespace spoutflow

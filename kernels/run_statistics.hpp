@@ -2,8 +2,10 @@
 // device while it runs: circulation (cycle) times, draft-tube residence time per pass, the
 // solids circulation rate, profiles of vertical velocity over height and radius, and an r-z
 // concentration map. Every accumulator is an integer (counts, step counts, fixed-point sums)
-// added with integer atomics or an integer reducer, so the results are exact and identical on
-// 1 or N threads and on any backend (DESIGN 2, RELIABILITY 5).
+// added with integer atomics or integer ScatterViews, so the results are exact and identical on
+// 1 or N threads and on any backend (DESIGN 2, RELIABILITY 5). The circulation tracking runs
+// every step inside the push (CirculationTracker, the push's hook); the profiles and the
+// concentration map are sampled every sample_interval (sample_profiles).
 //
 // Definitions (the time of a step n is n * dt, positions are those at the end of a step):
 //   entry (from below)  a particle whose zone was gap or annulus after step n-1 and is draft_tube
@@ -54,7 +56,7 @@ struct StatisticsLayout {
   double residence_max = 1.0;  // s
 };
 
-// Layout of RunStatistics::events (host, exact counts; accumulated after the warm-up).
+// Layout of RunStatistics::events (exact counts; accumulated after the warm-up).
 namespace ev {
 constexpr int transitions = 0;                       // [num_zones * num_zones] zone changes from -> to: transitions + from * num_zones + to
 constexpr int entries = num_zones * num_zones;       // entries into the tube from below
@@ -66,7 +68,6 @@ constexpr int exits_top = entries + 5;               // passes that left through
 constexpr int exits_bottom = entries + 6;            // passes that fell back down into the gap (or annulus)
 constexpr int size = entries + 7;
 }  // namespace ev
-using EventSum = IntArray<ev::size>;
 
 // Rows of the height profile.
 constexpr int profile_tube = 0, profile_annulus = 1;
@@ -84,8 +85,8 @@ struct RunStatistics {
                                                  // < 0: not in a pass, -1 - (zone after the previous step)
   Kokkos::View<std::int32_t*, Mem> last_entry;   // step of the last entry from below, -1 if none yet
 
-  // Per-step events (host: summed from an integer reduction each step).
-  Kokkos::View<std::int64_t*, host> events;           // [ev::size], see namespace ev
+  // Per-step events (integer atomics, device).
+  Kokkos::View<std::int64_t*, Mem> events;            // [ev::size], see namespace ev
   Kokkos::View<std::int64_t*, Mem> cycle_hist;        // [cycle_bins + 1], bin width cycle_max / cycle_bins, last open
   Kokkos::View<std::int64_t*, Mem> residence_hist;    // [residence_bins + 1], likewise
 
@@ -137,13 +138,16 @@ struct RunStatistics {
   // Adds one sample_zones result to zone_moments (128-bit accumulation).
   void add_zone_sample(const ZoneSample& z) const {
     for (int k = 0; k < zstat::size; ++k) {
-      __int128 v = get_moment(k) + z.v[k];
-      zone_moments(k, 0) = std::int64_t(v >> 64);
-      zone_moments(k, 1) = std::int64_t(std::uint64_t(v & ~std::uint64_t(0)));
+      const unsigned __int128 v = static_cast<unsigned __int128>(get_moment(k) + z.v[k]);
+      zone_moments(k, 0) = static_cast<std::int64_t>(std::uint64_t(v >> 64));
+      zone_moments(k, 1) = static_cast<std::int64_t>(std::uint64_t(v));
     }
   }
   __int128 get_moment(int k) const {
-    return (__int128(zone_moments(k, 0)) << 64) | __int128(std::uint64_t(zone_moments(k, 1)));
+    // Shifted as unsigned (a negative signed left shift is undefined before C++20), then reinterpreted.
+    const unsigned __int128 u =
+        (static_cast<unsigned __int128>(std::uint64_t(zone_moments(k, 0))) << 64) | std::uint64_t(zone_moments(k, 1));
+    return static_cast<__int128>(u);
   }
 };
 
@@ -173,61 +177,99 @@ void init_tracking(const Exec& exec, const ParticleStore<Real, Mem>& p, const Sp
   Kokkos::parallel_for("spoutflow::stats::init_tracking", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel);
 }
 
-// After step `step` (positions at the end of it): zone changes, entries from below, cycles and
-// passes. `record` false (warm-up) advances the state without counting.
-template <class Exec, class Real, class Mem>
-void track_circulation(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
-                       const RunStatistics<Mem>& st, std::int64_t step, bool record) {
-  if (!st.layout.tracking) return;
-  const auto x = p.x, y = p.y, z = p.z;
-  const auto status = p.status;
-  const auto pass_start = st.pass_start, last_entry = st.last_entry;
-  const auto cycle_hist = st.cycle_hist, residence_hist = st.residence_hist;
-  const StatisticsLayout L = st.layout;
-  const std::int32_t now = std::int32_t(step);
-  auto kernel = KOKKOS_LAMBDA(const std::size_t i, EventSum& e) {
-    if (status(i) != status_active) return;
-    const int zc = bed.zone(Vec3<Real>{x(i), y(i), z(i)});
+// The circulation tracker of one step: called for every active particle with its position at
+// the end of step `step`, it follows zone changes, entries from below, cycles and passes. It is
+// a small trivially copyable functor, so the push calls it inside its own kernel (the hook:
+// push_particles(..., tracker), no second pass over the particles) and track_circulation()
+// runs it as a kernel of its own (tests, a time loop without the hook). `record` false (warm-up)
+// advances the state without counting.
+template <class Real, class Mem>
+struct CirculationTracker {
+  Kokkos::View<std::int32_t*, Mem> pass_start, last_entry;
+  Kokkos::View<std::int64_t*, Mem> events, cycle_hist, residence_hist;
+  SpoutBed<Real> bed;   // its zone() is the one every statistic uses
+  double dt, cycle_max, residence_max;
+  int cycle_bins, residence_bins;
+  std::int32_t now;
+  bool record;
+  bool enabled;   // false: tracking off (a uniform branch; one push instantiation serves both)
+
+  KOKKOS_INLINE_FUNCTION void count(int k) const {
+    if (record) Kokkos::atomic_add(&events(k), std::int64_t(1));
+  }
+
+  KOKKOS_INLINE_FUNCTION void operator()(std::size_t i, const Vec3<Real>& q) const {
+    if (!enabled) return;
+    const int zc = bed.zone(q);
     const std::int32_t s = pass_start(i);
     if (s >= 0) {   // in a pass: it ends when the particle leaves the tube zone
       if (zc == zone_tube) return;
       if (record) {
         const std::int64_t n = now - s;
-        e.v[ev::passes] += 1;
-        e.v[ev::pass_steps] += n;
-        e.v[zc == zone_fountain ? ev::exits_top : ev::exits_bottom] += 1;
-        e.v[ev::transitions + zone_tube * num_zones + zc] += 1;
-        Kokkos::atomic_add(&residence_hist(stats_detail::time_bin(n, L.dt, L.residence_max, L.residence_bins)),
-                           std::int64_t(1));
+        Kokkos::atomic_add(&events(ev::passes), std::int64_t(1));
+        Kokkos::atomic_add(&events(ev::pass_steps), n);
+        Kokkos::atomic_add(&events(zc == zone_fountain ? ev::exits_top : ev::exits_bottom), std::int64_t(1));
+        Kokkos::atomic_add(&events(ev::transitions + zone_tube * num_zones + zc), std::int64_t(1));
+        Kokkos::atomic_add(&residence_hist(stats_detail::time_bin(n, dt, residence_max, residence_bins)), std::int64_t(1));
       }
       pass_start(i) = -1 - zc;
       return;
     }
     const int zp = -1 - s;
     if (zc == zp) return;
-    if (record) e.v[ev::transitions + zp * num_zones + zc] += 1;
+    count(ev::transitions + zp * num_zones + zc);
     if (zc == zone_tube && (zp == zone_gap || zp == zone_annulus)) {
       const std::int32_t le = last_entry(i);
-      if (record) {
-        e.v[ev::entries] += 1;
-        if (le >= 0) {
-          const std::int64_t n = now - le;
-          e.v[ev::cycles] += 1;
-          e.v[ev::cycle_steps] += n;
-          Kokkos::atomic_add(&cycle_hist(stats_detail::time_bin(n, L.dt, L.cycle_max, L.cycle_bins)), std::int64_t(1));
-        }
+      count(ev::entries);
+      if (record && le >= 0) {
+        const std::int64_t n = now - le;
+        Kokkos::atomic_add(&events(ev::cycles), std::int64_t(1));
+        Kokkos::atomic_add(&events(ev::cycle_steps), n);
+        Kokkos::atomic_add(&cycle_hist(stats_detail::time_bin(n, dt, cycle_max, cycle_bins)), std::int64_t(1));
       }
       last_entry(i) = now;
       pass_start(i) = now;
     } else {
       pass_start(i) = -1 - zc;
     }
+  }
+};
+
+// The tracker of step `step` (positions at the end of it).
+template <class Real, class Mem>
+CirculationTracker<Real, Mem> circulation_tracker(const RunStatistics<Mem>& st, const SpoutBed<Real>& bed, std::int64_t step,
+                                                  bool record) {
+  const StatisticsLayout& L = st.layout;
+  CirculationTracker<Real, Mem> t;
+  t.pass_start = st.pass_start;
+  t.last_entry = st.last_entry;
+  t.events = st.events;
+  t.cycle_hist = st.cycle_hist;
+  t.residence_hist = st.residence_hist;
+  t.bed = bed;
+  t.dt = L.dt;
+  t.cycle_max = L.cycle_max;
+  t.residence_max = L.residence_max;
+  t.cycle_bins = L.cycle_bins;
+  t.residence_bins = L.residence_bins;
+  t.now = std::int32_t(step);
+  t.record = record;
+  t.enabled = L.tracking;
+  return t;
+}
+
+// The tracker as a kernel of its own, after step `step`.
+template <class Exec, class Real, class Mem>
+void track_circulation(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
+                       const RunStatistics<Mem>& st, std::int64_t step, bool record) {
+  if (!st.layout.tracking) return;
+  const auto x = p.x, y = p.y, z = p.z;
+  const auto status = p.status;
+  const CirculationTracker<Real, Mem> track = circulation_tracker(st, bed, step, record);
+  auto kernel = KOKKOS_LAMBDA(const std::size_t i) {
+    if (status(i) == status_active) track(i, Vec3<Real>{x(i), y(i), z(i)});
   };
-  EventSum out;
-  Kokkos::parallel_reduce("spoutflow::stats::track_circulation", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel,
-                          IntArraySum<ev::size, Kokkos::HostSpace>(out));
-  if (record)
-    for (int k = 0; k < ev::size; ++k) st.events(k) += out.v[k];
+  Kokkos::parallel_for("spoutflow::stats::track_circulation", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel);
 }
 
 // One sample of the v_z profiles and the concentration map. ScatterViews: thread-private copies

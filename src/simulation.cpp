@@ -56,11 +56,12 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   double stats_seconds = 0.0;
   for (std::int64_t step = 1; step <= nsteps; ++step) {
     prm.step = std::uint64_t(step);
-    const PushTally t = push_particles(exec, p, bed, gas, Drag{}, Integrator{}, walls, prm, st.impacts);
-    for (int k = 0; k < tally::size; ++k) st.push_tally(k) += t.v[k];
     const bool measuring = step > warm_steps;
+    // The circulation tracker runs inside the push, on each particle's new position.
+    const PushTally t = push_particles(exec, p, bed, gas, Drag{}, Integrator{}, walls, prm, st.impacts,
+                                       circulation_tracker(st, bed, step, measuring));
+    for (int k = 0; k < tally::size; ++k) st.push_tally(k) += t.v[k];
     const double t0 = timer.seconds();
-    track_circulation(exec, p, bed, st, step, measuring);
     if (measuring && (step - warm_steps) % every == 0) {
       st.add_zone_sample(sample_zones(exec, p, bed, st.vz_hist));
       sample_profiles(exec, p, bed, st);

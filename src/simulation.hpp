@@ -82,7 +82,7 @@ struct RunResult {
   std::vector<std::int64_t> vz_hist;    // num_zones x zstat::vz_bins (zone_statistics.hpp), zone-major
   CirculationResult circulation;
   ProfileResult profiles;
-  double stats_seconds = 0.0;           // wall-clock s spent in the tracking and profile kernels
+  double stats_seconds = 0.0;           // wall-clock s in the sampling kernels (zones, profiles); tracking runs inside the push
 };
 
 struct RunOptions {

@@ -47,7 +47,7 @@ void collect_statistics(const RunStatistics<Mem>& st, double diameter, double de
   c.tracked = L.tracking;
   c.measured_time = measured;
   c.particle_mass = density * M_PI * diameter * diameter * diameter / 6.0;
-  const auto e = st.events;
+  const auto e = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.events);
   c.entries = e(ev::entries);
   c.top_crossings = e(ev::transitions + zone_tube * num_zones + zone_fountain);
   c.exits_top = e(ev::exits_top);

@@ -97,7 +97,7 @@ TEST_CASE("a prescribed circulation gives its cycle time, residence time and cir
   const std::int64_t c0 = warm == 0 ? 9 : 8, c1 = warm == 0 ? 19 : 16;
   // Passes end at n = 40 + 100 k (top) and n = 30 + 50 k (bottom).
   const std::int64_t p0 = warm == 0 ? 10 : 8, p1 = warm == 0 ? 20 : 16;
-  const auto e = st.events;
+  const auto e = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.events);
   CHECK(e(ev::entries) == e0 + e1);
   CHECK(e(ev::cycles) == c0 + c1);
   CHECK(e(ev::cycle_steps) == 100 * c0 + 50 * c1);
@@ -230,8 +230,9 @@ TEST_CASE("the concentration map counts hand-placed particles, per cell and per 
 #if defined(KOKKOS_ENABLE_SERIAL) && defined(KOKKOS_ENABLE_OPENMP)
 namespace {
 // Pushes a cloud through the flagship gas for `steps` steps with every statistic on, on Exec.
+// hook: the tracker inside the push (as runs do); else the push, then track_circulation().
 template <class Exec>
-std::vector<std::vector<std::int64_t>> stats_run(const std::vector<HostParticle<double>>& init, int steps) {
+std::vector<std::vector<std::int64_t>> stats_run(const std::vector<HostParticle<double>>& init, int steps, bool hook) {
   using HMem = Kokkos::HostSpace;
   const SpoutBedParams g;
   const SpoutBed<double> bed(g);
@@ -247,8 +248,13 @@ std::vector<std::vector<std::int64_t>> stats_run(const std::vector<HostParticle<
   init_tracking(exec, p, bed, st);
   for (int n = 1; n <= steps; ++n) {
     prm.step = std::uint64_t(n);
-    push_particles(exec, p, bed, gas, DragSchillerNaumann{}, IntegratorExponential{}, walls, prm, st.impacts);
-    track_circulation(exec, p, bed, st, n, true);
+    if (hook) {
+      push_particles(exec, p, bed, gas, DragSchillerNaumann{}, IntegratorExponential{}, walls, prm, st.impacts,
+                     circulation_tracker(st, bed, n, true));
+    } else {
+      push_particles(exec, p, bed, gas, DragSchillerNaumann{}, IntegratorExponential{}, walls, prm, st.impacts);
+      track_circulation(exec, p, bed, st, n, true);
+    }
     if (n % 5 == 0) {
       st.add_zone_sample(sample_zones(exec, p, bed, st.vz_hist));
       sample_profiles(exec, p, bed, st);
@@ -261,7 +267,7 @@ std::vector<std::vector<std::int64_t>> stats_run(const std::vector<HostParticle<
 }
 }  // namespace
 
-TEST_CASE("run statistics are identical on Serial and on OpenMP", "[statistics][determinism]") {
+TEST_CASE("run statistics are identical on Serial and on OpenMP, tracked in the push or after it", "[statistics][determinism]") {
   REQUIRE(Kokkos::OpenMP().concurrency() >= 2);
   // A bed at rest near the distributor (gap and lower annulus), which the spout picks up.
   const SpoutBed<double> bed{SpoutBedParams{}};
@@ -272,10 +278,15 @@ TEST_CASE("run statistics are identical on Serial and on OpenMP", "[statistics][
     const Vec3<double> x{0.075 * U(rng), 0.075 * U(rng), 0.03 + 0.03 * U(rng)};
     if (bed.phi(x) > 0.5e-3 * 1.01) init.push_back({x, {0.0, 0.0, 0.0}, 1e-3});
   }
-  const auto a = stats_run<Kokkos::Serial>(init, 800);
-  const auto b = stats_run<Kokkos::OpenMP>(init, 800);
+  const auto a = stats_run<Kokkos::Serial>(init, 800, true);
+  const auto b = stats_run<Kokkos::OpenMP>(init, 800, true);
+  const auto c = stats_run<Kokkos::OpenMP>(init, 800, false);   // the tracker as its own kernel: the same
   REQUIRE(a.size() == b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) CHECK(a[k] == b[k]);
+  REQUIRE(a.size() == c.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    CHECK(a[k] == b[k]);
+    CHECK(a[k] == c[k]);
+  }
   // The comparison covered real events: entries, completed passes, profile samples.
   const auto& events = a[2];
   CHECK(events[ev::entries] > 100);
@@ -315,4 +326,16 @@ TEST_CASE("the [statistics] table: defaults, ranges and misspelt keys", "[statis
              Contains("residence_time_max must be > dt"));
   CHECK_THAT(message("[run]\ndt = 1e-9\nsteps = 3000000000\n"), Contains("32 bits"));
   CHECK(message("[run]\ndt = 1e-9\nsteps = 3000000000\n[statistics]\ntracking = \"off\"\n") == "accepted");
+}
+
+TEST_CASE("per-zone moments accumulate as 128-bit integers in two 64-bit words", "[statistics]") {
+  const RunStatistics<Mem> st(StatisticsLayout{}, 0, tally::size);
+  ZoneSample z{};
+  for (int k = 0; k < zstat::size; ++k) z.v[k] = (k % 2 ? -1 : 1) * (std::int64_t(1) << 62) + k;
+  __int128 expect[zstat::size] = {};
+  for (int rep = 0; rep < 5; ++rep) {   // 5 * 2^62 overflows 64 bits, both signs
+    st.add_zone_sample(z);
+    for (int k = 0; k < zstat::size; ++k) expect[k] += z.v[k];
+  }
+  for (int k = 0; k < zstat::size; ++k) CHECK((st.get_moment(k) == expect[k]));
 }
