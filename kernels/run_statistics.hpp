@@ -198,7 +198,8 @@ struct CirculationTracker {
     if (record) Kokkos::atomic_add(&events(k), std::int64_t(1));
   }
 
-  KOKKOS_INLINE_FUNCTION void operator()(std::size_t i, const Vec3<Real>& q) const {
+  // Forced inline: called from inside the push kernel for every particle-step.
+  KOKKOS_FORCEINLINE_FUNCTION void operator()(std::size_t i, const Vec3<Real>& q) const {
     if (!enabled) return;
     const int zc = bed.zone(q);
     const std::int32_t s = pass_start(i);
