@@ -194,8 +194,11 @@ struct CirculationTracker {
   bool record;
   bool enabled;   // false: tracking off (a uniform branch; one push instantiation serves both)
 
+  // k by value: the ev:: constants are then not odr-used, which device code cannot do with
+  // namespace-scope host constants (nvcc: "identifier ... is undefined in device code").
+  KOKKOS_INLINE_FUNCTION void add(int k, std::int64_t n) const { Kokkos::atomic_add(&events(k), n); }
   KOKKOS_INLINE_FUNCTION void count(int k) const {
-    if (record) Kokkos::atomic_add(&events(k), std::int64_t(1));
+    if (record) add(k, 1);
   }
 
   // Forced inline: called from inside the push kernel for every particle-step.
@@ -207,10 +210,10 @@ struct CirculationTracker {
       if (zc == zone_tube) return;
       if (record) {
         const std::int64_t n = now - s;
-        Kokkos::atomic_add(&events(ev::passes), std::int64_t(1));
-        Kokkos::atomic_add(&events(ev::pass_steps), n);
-        Kokkos::atomic_add(&events(zc == zone_fountain ? ev::exits_top : ev::exits_bottom), std::int64_t(1));
-        Kokkos::atomic_add(&events(ev::transitions + zone_tube * num_zones + zc), std::int64_t(1));
+        add(ev::passes, 1);
+        add(ev::pass_steps, n);
+        add(zc == zone_fountain ? ev::exits_top : ev::exits_bottom, 1);
+        add(ev::transitions + zone_tube * num_zones + zc, 1);
         Kokkos::atomic_add(&residence_hist(stats_detail::time_bin(n, dt, residence_max, residence_bins)), std::int64_t(1));
       }
       pass_start(i) = -1 - zc;
@@ -224,8 +227,8 @@ struct CirculationTracker {
       count(ev::entries);
       if (record && le >= 0) {
         const std::int64_t n = now - le;
-        Kokkos::atomic_add(&events(ev::cycles), std::int64_t(1));
-        Kokkos::atomic_add(&events(ev::cycle_steps), n);
+        add(ev::cycles, 1);
+        add(ev::cycle_steps, n);
         Kokkos::atomic_add(&cycle_hist(stats_detail::time_bin(n, dt, cycle_max, cycle_bins)), std::int64_t(1));
       }
       last_entry(i) = now;
