@@ -15,10 +15,13 @@
 //   cycle time          steps between two successive entries of the same particle, times dt.
 //   pass / residence    from an entry until the particle first leaves the draft_tube zone, through
 //                       the top (into the fountain) or back down (into the gap); steps times dt.
-//   circulation rate    upward crossings of the tube's top plane z = tube_gap + tube_length inside
-//                       the tube (zone draft_tube -> fountain in one step), per second of measured
-//                       time, by every particle (also one that had entered from above); in kg/s
-//                       with the particle mass rho_p pi d^3 / 6. Entries from below are reported too.
+//   circulation rate    NET upward crossings of the tube's bottom plane inside the tube (entries
+//                       from below minus tube -> gap/annulus changes) per second of measured time;
+//                       in kg/s with the particle mass rho_p pi d^3 / 6. The top plane's gross up
+//                       and down crossings (tube <-> fountain) are reported too, not used for the
+//                       rate: particles falling back from the fountain into the tube and blown out
+//                       again cross it repeatedly (in the flagship the gross up-flux is about twice
+//                       the net). In a steady state the net fluxes through both planes agree.
 //   Events are recorded only after the warm-up (steps > warm_steps); the tracking state runs from
 //   step 1, so a cycle that began during the warm-up and ends after it counts. Cycles longer than
 //   the measured time cannot be seen (censoring): the mean is that of the cycles completed.

@@ -44,10 +44,14 @@ struct CirculationResult {
   bool tracked = false;
   double measured_time = 0.0;              // s after the warm-up
   double particle_mass = 0.0;              // kg
-  std::int64_t entries = 0;                // entries into the tube from below
-  std::int64_t top_crossings = 0;          // upward crossings of the tube's top plane (tube -> fountain)
+  std::int64_t entries = 0;                // up through the tube's bottom plane (gap/annulus -> tube): entries from below
+  std::int64_t bottom_down = 0;            // down through it (tube -> gap/annulus)
+  std::int64_t top_up = 0, top_down = 0;   // through the tube's top plane (tube -> fountain, fountain -> tube)
   std::int64_t exits_top = 0, exits_bottom = 0;   // how the completed passes ended
-  double entries_per_s = 0.0, circulation_per_s = 0.0, circulation_kg_per_s = 0.0;
+  double entries_per_s = 0.0;              // entries from below per second (gross)
+  double circulation_per_s = 0.0;          // net up through the bottom plane: (entries - bottom_down) / measured_time
+  double circulation_kg_per_s = 0.0;       // the same times the particle mass
+  double top_net_per_s = 0.0;              // net up through the top plane: (top_up - top_down) / measured_time
   TimeDistribution cycle, residence;
   std::vector<std::int64_t> transitions;   // num_zones x num_zones, from-major: zone changes between steps
 };

@@ -49,11 +49,15 @@ void collect_statistics(const RunStatistics<Mem>& st, double diameter, double de
   c.particle_mass = density * M_PI * diameter * diameter * diameter / 6.0;
   const auto e = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.events);
   c.entries = e(ev::entries);
-  c.top_crossings = e(ev::transitions + zone_tube * num_zones + zone_fountain);
+  auto T = [&e](int from, int to) { return e(ev::transitions + from * num_zones + to); };
+  c.bottom_down = T(zone_tube, zone_gap) + T(zone_tube, zone_annulus);
+  c.top_up = T(zone_tube, zone_fountain);
+  c.top_down = T(zone_fountain, zone_tube);
   c.exits_top = e(ev::exits_top);
   c.exits_bottom = e(ev::exits_bottom);
   c.entries_per_s = measured > 0 ? double(c.entries) / measured : 0.0;
-  c.circulation_per_s = measured > 0 ? double(c.top_crossings) / measured : 0.0;
+  c.circulation_per_s = measured > 0 ? double(c.entries - c.bottom_down) / measured : 0.0;
+  c.top_net_per_s = measured > 0 ? double(c.top_up - c.top_down) / measured : 0.0;
   c.circulation_kg_per_s = c.circulation_per_s * c.particle_mass;
   for (int k = 0; k < num_zones * num_zones; ++k) c.transitions.push_back(e(ev::transitions + k));
   c.cycle = time_distribution(e(ev::cycles), e(ev::cycle_steps), to_vector(st.cycle_hist), L.cycle_max / L.cycle_bins, L.dt);

@@ -94,8 +94,9 @@ std::string summary_json(const RunResult& r) {
   };
   o << "  \"circulation\": {\"tracked\": " << (c.tracked ? "true" : "false") << ", \"measured_time_s\": " << num(c.measured_time)
     << ", \"particle_mass_kg\": " << num(c.particle_mass) << ",\n    \"tube_entries_from_below\": " << c.entries
-    << ", \"tube_entries_per_s\": " << num(c.entries_per_s) << ", \"top_plane_crossings_up\": " << c.top_crossings
-    << ", \"circulation_rate_particles_per_s\": " << num(c.circulation_per_s)
+    << ", \"tube_entries_per_s\": " << num(c.entries_per_s) << ", \"bottom_plane_crossings_down\": " << c.bottom_down
+    << ", \"top_plane_crossings_up\": " << c.top_up << ", \"top_plane_crossings_down\": " << c.top_down
+    << ", \"top_plane_net_up_per_s\": " << num(c.top_net_per_s) << ",\n    \"circulation_rate_particles_per_s\": " << num(c.circulation_per_s)
     << ", \"circulation_rate_kg_per_s\": " << num(c.circulation_kg_per_s) << ",\n    \"passes_exit_top\": " << c.exits_top
     << ", \"passes_exit_bottom\": " << c.exits_bottom << ",\n    \"cycle_time\": " << dist(c.cycle)
     << ",\n    \"residence_time_tube\": " << dist(c.residence) << ",\n    \"zone_transitions\": {";
@@ -221,10 +222,12 @@ std::vector<std::pair<std::string, std::string>> statistics_tables(const RunResu
     out.emplace_back("cycle_time.csv", hist(cc.cycle, "cycle_time"));
     out.emplace_back("residence_time.csv", hist(cc.residence, "residence_time"));
     std::ostringstream o;
-    o << "measured_time_s,tube_entries_from_below,tube_entries_per_s,top_plane_crossings_up,circulation_rate_particles_per_s,"
+    o << "measured_time_s,tube_entries_from_below,tube_entries_per_s,bottom_plane_crossings_down,top_plane_crossings_up,"
+         "top_plane_crossings_down,top_plane_net_up_per_s,circulation_rate_particles_per_s,"
          "circulation_rate_kg_per_s,cycles,cycle_time_mean_s,cycle_time_median_s,passes,residence_time_mean_s,"
          "residence_time_median_s,passes_exit_top,passes_exit_bottom\n";
-    o << num(cc.measured_time) << "," << cc.entries << "," << num(cc.entries_per_s) << "," << cc.top_crossings << ","
+    o << num(cc.measured_time) << "," << cc.entries << "," << num(cc.entries_per_s) << "," << cc.bottom_down << "," << cc.top_up
+      << "," << cc.top_down << "," << num(cc.top_net_per_s) << ","
       << num(cc.circulation_per_s) << "," << num(cc.circulation_kg_per_s) << "," << cc.cycle.count << "," << num(cc.cycle.mean)
       << "," << num(cc.cycle.median) << "," << cc.residence.count << "," << num(cc.residence.mean) << ","
       << num(cc.residence.median) << "," << cc.exits_top << "," << cc.exits_bottom << "\n";
@@ -269,8 +272,12 @@ void print_summary(const RunResult& r, std::ostream& os) {
   if (c.tracked) {
     std::snprintf(line, sizeof line, "\ncirculation through the draft tube (%.3g s measured)\n", c.measured_time);
     os << line;
-    std::snprintf(line, sizeof line, "  circulation rate  %.4g particles/s  %.4g kg/s   (up through the top plane; %.4g entries/s from below)\n",
-                  c.circulation_per_s, c.circulation_kg_per_s, c.entries_per_s);
+    std::snprintf(line, sizeof line, "  circulation rate  %.4g particles/s  %.4g kg/s   (net up through the tube's bottom plane)\n",
+                  c.circulation_per_s, c.circulation_kg_per_s);
+    os << line;
+    std::snprintf(line, sizeof line, "  top plane         %.4g up, %.4g down per s  (net %.4g/s; fountain fall-back is re-entrained)\n",
+                  c.measured_time > 0 ? double(c.top_up) / c.measured_time : 0.0,
+                  c.measured_time > 0 ? double(c.top_down) / c.measured_time : 0.0, c.top_net_per_s);
     os << line;
     std::snprintf(line, sizeof line, "  cycle time        mean %.4g s  median %.4g s  (%lld cycles)\n", c.cycle.mean, c.cycle.median,
                   (long long)c.cycle.count);

@@ -121,9 +121,18 @@ TEST_CASE("a prescribed circulation gives its cycle time, residence time and cir
   const CirculationResult& c = res.circulation;
   CHECK(c.cycle.mean == Approx((0.1 * c0 + 0.05 * c1) / double(c0 + c1)).epsilon(1e-12));
   CHECK(c.residence.mean == Approx((0.03 * p0 + 0.02 * p1) / double(p0 + p1)).epsilon(1e-12));
-  CHECK(c.circulation_per_s == Approx(double(p0) / measured).epsilon(1e-12));
+  // Net up through the bottom plane: all entries, less particle 1 falling back (p1) and
+  // particle 2 falling through the whole tube into the gap (at n = 40 + 60 k: 17 times; after
+  // n = 205, 14 times, one more than it came in from above then, at 20 + 60 k).
+  const std::int64_t through = warm == 0 ? 17 : 14;
+  const double net_bottom = double(e0 + e1 - p1 - through);
+  CHECK(c.bottom_down == p1 + through);
+  CHECK(c.circulation_per_s == Approx(net_bottom / measured).epsilon(1e-12));
   const double mass = 2500.0 * M_PI * 1e-9 / 6.0;
-  CHECK(c.circulation_kg_per_s == Approx(double(p0) / measured * mass).epsilon(1e-12));
+  CHECK(c.circulation_kg_per_s == Approx(net_bottom / measured * mass).epsilon(1e-12));
+  CHECK(c.top_up == p0);
+  CHECK(c.top_down == from_above);
+  CHECK(c.top_net_per_s == Approx(double(p0 - from_above) / measured).epsilon(1e-12));
   CHECK(c.entries_per_s == Approx(double(e0 + e1) / measured).epsilon(1e-12));
 }
 
