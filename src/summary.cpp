@@ -279,8 +279,11 @@ void print_summary(const RunResult& r, std::ostream& os) {
                   c.measured_time > 0 ? double(c.top_up) / c.measured_time : 0.0,
                   c.measured_time > 0 ? double(c.top_down) / c.measured_time : 0.0, c.top_net_per_s);
     os << line;
-    std::snprintf(line, sizeof line, "  cycle time        mean %.4g s  median %.4g s  (%lld cycles)\n", c.cycle.mean, c.cycle.median,
-                  (long long)c.cycle.count);
+    if (c.cycle.count > 0)
+      std::snprintf(line, sizeof line, "  cycle time        mean %.4g s  median %.4g s  (%lld cycles)\n", c.cycle.mean, c.cycle.median,
+                    (long long)c.cycle.count);
+    else
+      std::snprintf(line, sizeof line, "  cycle time        none completed in %.3g s measured (run longer)\n", c.measured_time);
     os << line;
     std::snprintf(line, sizeof line, "  tube residence    mean %.4g s  median %.4g s  (%lld passes: %lld out the top, %lld back down)\n",
                   c.residence.mean, c.residence.median, (long long)c.residence.count, (long long)c.exits_top,
