@@ -56,9 +56,9 @@ using PushTally = IntArray<tally::size>;
 namespace push_detail {
 
 template <bool Rotation, class Exec, class Real, class Mem, class Drag, class Integrator, class Bed, class Gas,
-          class Walls, class Recorder>
+          class Walls, class Recorder, class Tracker>
 PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& bed, const Gas& gas,
-               const Drag& drag, const Walls& walls, const Recorder& rec, const PushParams<Real>& prm) {
+               const Drag& drag, const Walls& walls, const Recorder& rec, const Tracker& trk, const PushParams<Real>& prm) {
   static_assert(Kokkos::SpaceAccessibility<Exec, Mem>::accessible, "particles must live where they are pushed");
   using Segment = typename Integrator::template segment<Real>;
   const auto x = p.x, y = p.y, z = p.z, vx = p.vx, vy = p.vy, vz = p.vz, dia = p.d;
@@ -193,6 +193,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
     x(i) = xs.x; y(i) = xs.y; z(i) = xs.z;
     vx(i) = vend.x; vy(i) = vend.y; vz(i) = vend.z;
     clearance(i) = g_end > Real(0) ? float(g_end) * (1.0f - 1e-6f) : 0.0f;   // rounded down: still a bound
+    trk(i, xs);   // statistics hook on the end-of-step position (run_statistics.hpp; a no-op by default)
     if (Rotation) {
       w = w * kmath::exp(-spin_rate * t_end);
       wx(i) = w.x; wy(i) = w.y; wz(i) = w.z;
@@ -205,19 +206,28 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
 
 }  // namespace push_detail
 
+// A push hook that does nothing (the default of push_particles).
+struct NoPushHook {
+  template <class Real>
+  KOKKOS_INLINE_FUNCTION void operator()(std::size_t, const Vec3<Real>&) const {}
+};
+
 // One time step for all particles. Spin is tracked only when the particles carry it (a wall
 // model with friction is in the scene) and the wall type can change it; otherwise the kernel
 // is instantiated without a single spin operation. Bed: SpoutBed (analytic SDF) or BakedBed.
+// `hook(i, x)` is called inside the kernel for every particle still active after the step, with
+// its new position (the circulation tracker of run_statistics.hpp, so that it needs no second
+// pass over the particles).
 template <class Exec, class Real, class Mem, class Drag, class Integrator, class Bed, class Gas, class Walls,
-          class Recorder = NoImpactRecorder>
+          class Recorder = NoImpactRecorder, class Hook = NoPushHook>
 PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& bed,
                          const Gas& gas, const Drag& drag, const Integrator& /*integrator*/, const Walls& walls,
-                         const PushParams<Real>& prm, const Recorder& rec = Recorder()) {
+                         const PushParams<Real>& prm, const Recorder& rec = Recorder(), const Hook& hook = Hook()) {
   if constexpr (Walls::can_spin) {
     if (p.has_rotation())
-      return push_detail::push<true, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, prm);
+      return push_detail::push<true, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, hook, prm);
   }
-  return push_detail::push<false, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, prm);
+  return push_detail::push<false, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, hook, prm);
 }
 
 }  // namespace spoutflow

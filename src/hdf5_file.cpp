@@ -197,6 +197,12 @@ std::size_t H5In::extent(const std::string& name) const {
   return std::size_t(n);
 }
 
+std::string H5In::element_type(const std::string& name) const {
+  const Handle set{hid_t(dataset(name, -1)), H5Dclose};
+  const Handle type{H5Dget_type(set.id), H5Tclose};
+  return type_name(type.id);
+}
+
 void H5In::read_raw(const std::string& name, std::int64_t type, void* data, std::size_t n, std::size_t) const {
   const Handle set{hid_t(dataset(name, type)), H5Dclose};
   if (n > 0 && H5Dread(set.id, hid_t(type), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)

@@ -56,6 +56,8 @@ class H5In {
   bool has(const std::string& name) const;
   bool has_attribute(const std::string& name) const;
   std::size_t extent(const std::string& name) const;
+  // "float64", "int32", "uint8", ... of a dataset (the names read<T>() mismatches report).
+  std::string element_type(const std::string& name) const;
 
   // Throws IoError when the dataset is missing or of another element type.
   template <class T>

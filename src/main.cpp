@@ -47,11 +47,12 @@ void apply_overrides(spoutflow::Scene& s, const RunArgs& a) {
   spoutflow::validate_scene(s);
 }
 
-// summary.json, impacts.csv and zones.csv of one run, each written atomically.
+// summary.json, impacts.csv, zones.csv and the statistics tables of one run, each written atomically.
 void write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
   spoutflow::write_file_atomic(dir + "/summary.json", spoutflow::summary_json(r));
   spoutflow::write_file_atomic(dir + "/impacts.csv", spoutflow::impacts_csv(r));
   spoutflow::write_file_atomic(dir + "/zones.csv", spoutflow::zones_csv(r));
+  for (const auto& [name, text] : spoutflow::statistics_tables(r)) spoutflow::write_file_atomic(dir + "/" + name, text);
 }
 
 int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
@@ -68,7 +69,9 @@ int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
   const std::string path = s.output_dir + "/summary.json";
   if (!a.quiet) std::cerr << "\n";
   spoutflow::print_summary(r, std::cout);
-  std::cout << "summary written to " << path << " (tables: impacts.csv, zones.csv)\n";
+  std::cout << "summary written to " << path << " (tables: impacts.csv, zones.csv";
+  for (const auto& t : spoutflow::statistics_tables(r)) std::cout << ", " << t.first;
+  std::cout << ")\n";
   if (r.snapshots > 0)
     std::cout << r.snapshots << " particle snapshots in " << s.output_dir << "/snapshots (ParaView: open "
               << s.output_dir << "/particles.xdmf)\n";
@@ -155,7 +158,8 @@ int main(int argc, char** argv) {
     sub->add_flag("--quiet,-q", ra.quiet, "no progress line");
   };
   CLI::App* run = app.add_subcommand(
-      "run", "run a scene; writes <out>/summary.json, impacts.csv, zones.csv, checkpoint.h5 and any snapshots");
+      "run", "run a scene; writes <out>/summary.json, CSV tables (zones, impacts, profiles, cycle times, ...), "
+             "checkpoint.h5 and any snapshots");
   add_run_options(run);
   run->add_option("--restart", ra.restart,
                   "continue from a checkpoint of the same scene (run.duration, run.steps and [output] may differ)")

@@ -51,17 +51,15 @@ void require_same_state(const std::string& a, const std::string& b) {
     at = end + 1;
     if (n == "state/wall_seconds") continue;
     INFO(n);
-    if (n.find("particles/id") != std::string::npos || n.find("particles/impacts") != std::string::npos) {
-      CHECK(ia.read<std::uint32_t>(n) == ib.read<std::uint32_t>(n));
-    } else if (n.find("particles/status") != std::string::npos || n.find("particles/last_wall") != std::string::npos) {
-      CHECK(ia.read<std::uint8_t>(n) == ib.read<std::uint8_t>(n));
-    } else if (n.find("particles/clearance") != std::string::npos) {
-      CHECK(ia.read<float>(n) == ib.read<float>(n));
-    } else if (n.find("state/particles/") == 0) {
-      CHECK(ia.read<double>(n) == ib.read<double>(n));
-    } else {
-      CHECK(ia.read<std::int64_t>(n) == ib.read<std::int64_t>(n));
-    }
+    const std::string type = ia.element_type(n);
+    REQUIRE(type == ib.element_type(n));
+    if (type == "float64") CHECK(ia.read<double>(n) == ib.read<double>(n));
+    else if (type == "float32") CHECK(ia.read<float>(n) == ib.read<float>(n));
+    else if (type == "int64") CHECK(ia.read<std::int64_t>(n) == ib.read<std::int64_t>(n));
+    else if (type == "int32") CHECK(ia.read<std::int32_t>(n) == ib.read<std::int32_t>(n));
+    else if (type == "uint32") CHECK(ia.read<std::uint32_t>(n) == ib.read<std::uint32_t>(n));
+    else if (type == "uint8") CHECK(ia.read<std::uint8_t>(n) == ib.read<std::uint8_t>(n));
+    else FAIL("unexpected element type " << type << " of " << n);
     ++checked;
   }
   CHECK(checked > 20);
