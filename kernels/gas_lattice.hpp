@@ -1,0 +1,107 @@
+// gas_lattice.hpp: the particle-side view of the lattice gas — a trivially copyable sampler
+// with the interface every gas model offers (`Vec3<Real> velocity(const Vec3<Real>&) const`),
+// holding the velocity in PHYSICAL units (m/s, converted once from lattice units), with two
+// interpolations chosen by a type: LatticeTrilinear and LatticeNearest.
+//
+// Walls: solid cells carry zero velocity in the copy, and the trilinear weights of solid (or
+// off-lattice) corners are dropped and the rest renormalised (zero if none), so no particle
+// reads a solid cell's content, whatever it holds. A point outside the lattice box gives zero.
+// Layout: the copy is (ncell, 3) LayoutRight, the three components of a cell adjacent: the
+// gather touches 8 cells, each one cache line, whereas the solver's LayoutLeft u would cost
+// three lines per corner.
+#pragma once
+#include <cstdint>
+#include <type_traits>
+
+#include "lattice_d3q19.hpp"
+#include "vec3.hpp"
+
+namespace spoutflow {
+
+struct LatticeTrilinear {};
+struct LatticeNearest {};
+
+template <class Real, class Interp = LatticeTrilinear, class Mem = Kokkos::DefaultExecutionSpace::memory_space>
+struct GasLattice {
+  Kokkos::View<Real* [3], Kokkos::LayoutRight, Mem> vel;       // m/s, (ncell, 3)
+  Kokkos::View<const std::uint8_t*, Mem> flags;                // LatticeFlag; 0 = solid
+  LatticeDims dims;
+  Real ox, oy, oz, inv_dx;
+
+  KOKKOS_INLINE_FUNCTION bool fluid(int i, int j, int k) const {
+    return i >= 0 && j >= 0 && k >= 0 && i < dims.nx && j < dims.ny && k < dims.nz &&
+           flags(dims.index(i, j, k)) != lattice_solid;
+  }
+
+  KOKKOS_INLINE_FUNCTION Vec3<Real> velocity(const Vec3<Real>& x) const {
+    // position in cell units; cell centres at integers + 1/2
+    const Real sx = (x.x - ox) * inv_dx, sy = (x.y - oy) * inv_dx, sz = (x.z - oz) * inv_dx;
+    const Vec3<Real> zero{Real(0), Real(0), Real(0)};
+    if (!(sx >= Real(0) && sy >= Real(0) && sz >= Real(0) && sx <= Real(dims.nx) && sy <= Real(dims.ny) &&
+          sz <= Real(dims.nz)))
+      return zero;   // outside (NaN positions too)
+    if (std::is_same<Interp, LatticeNearest>::value) {
+      const int i = kmath::min(int(sx), dims.nx - 1), j = kmath::min(int(sy), dims.ny - 1),
+                k = kmath::min(int(sz), dims.nz - 1);
+      if (!fluid(i, j, k)) return zero;
+      const int c = dims.index(i, j, k);
+      return {vel(c, 0), vel(c, 1), vel(c, 2)};
+    } else {
+      const Real gx = sx - Real(0.5), gy = sy - Real(0.5), gz = sz - Real(0.5);
+      const int i0 = int(kmath::max(gx, Real(-1)) + Real(1)) - 1;   // floor for gx >= -1
+      const int j0 = int(kmath::max(gy, Real(-1)) + Real(1)) - 1;
+      const int k0 = int(kmath::max(gz, Real(-1)) + Real(1)) - 1;
+      const Real tx = gx - Real(i0), ty = gy - Real(j0), tz = gz - Real(k0);
+      Real wsum = Real(0);
+      Vec3<Real> s = zero;
+      for (int c8 = 0; c8 < 8; ++c8) {
+        const int di = c8 & 1, dj = (c8 >> 1) & 1, dk = (c8 >> 2) & 1;
+        const int i = i0 + di, j = j0 + dj, k = k0 + dk;
+        if (!fluid(i, j, k)) continue;   // solid / off-lattice corner: weight dropped, value never read
+        const Real w = (di ? tx : Real(1) - tx) * (dj ? ty : Real(1) - ty) * (dk ? tz : Real(1) - tz);
+        const int c = dims.index(i, j, k);
+        s.x += w * vel(c, 0);
+        s.y += w * vel(c, 1);
+        s.z += w * vel(c, 2);
+        wsum += w;
+      }
+      if (!(wsum > Real(0))) return zero;
+      return s * (Real(1) / wsum);
+    }
+  }
+};
+
+// Sampler from a lattice velocity field u (ncell, 3) in lattice units, e.g. solver.u or
+// solver.u_avg; velocity_to_physical = dx/dt (LatticeUnits). Solid cells are set to zero.
+template <class Interp, class Real, class Exec, class Mem>
+GasLattice<Real, Interp, Mem> make_gas_lattice(const Exec& exec, const LatticeDims& dims, const double (&origin)[3],
+                                               double dx, const Kokkos::View<std::uint8_t*, Mem>& flags,
+                                               const CellVectorView<Real, Mem>& u_lattice, double velocity_to_physical) {
+  GasLattice<Real, Interp, Mem> g;
+  const int n = int(dims.ncell());
+  g.vel = Kokkos::View<Real* [3], Kokkos::LayoutRight, Mem>("spoutflow::gas_lattice::vel", n);
+  g.flags = flags;
+  g.dims = dims;
+  g.ox = Real(origin[0]);
+  g.oy = Real(origin[1]);
+  g.oz = Real(origin[2]);
+  g.inv_dx = Real(1.0 / dx);
+  const auto v = g.vel;
+  const Real s = Real(velocity_to_physical);
+  auto kernel = KOKKOS_LAMBDA(const int c) {
+    const bool fl = flags(c) != lattice_solid;
+    for (int d = 0; d < 3; ++d) v(c, d) = fl ? u_lattice(c, d) * s : Real(0);
+  };
+  Kokkos::parallel_for("spoutflow::gas_lattice::convert", Kokkos::RangePolicy<Exec>(exec, 0, n), kernel);
+  exec.fence();
+  return g;
+}
+
+// Convenience: from a LatticeSolver (its current u, or u_avg when `averaged`).
+template <class Interp, class Solver>
+auto make_gas_lattice(const Solver& s, bool averaged = false) {
+  return make_gas_lattice<Interp>(s.exec(), s.geom.dims, s.geom.origin, s.geom.dx, s.geom.flags,
+                                  averaged ? s.u_avg : s.u, s.units().velocity_to_physical());
+}
+
+}  // namespace spoutflow

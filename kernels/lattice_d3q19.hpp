@@ -1,0 +1,240 @@
+// lattice_d3q19.hpp: the D3Q19 lattice Boltzmann core — velocity set, weights, second-order
+// equilibrium, the TRT collision with a Smagorinsky subgrid model and Guo forcing, the
+// population storage, and the fused pull stream-collide kernel for the bulk (cells none of
+// whose links touch a wall or a periodic seam). Wall and seam cells are finished by the sparse
+// boundary pass in lattice_geometry.hpp, which reuses collide() below.
+//
+// Storage (why): populations are View<Real**, LayoutLeft>(ncell, 19): for a fixed q the cells
+// are contiguous (structure of arrays). In pull form cell n reads f(n - off_q, q): for
+// consecutive n these are 19 unit-stride read streams and 19 unit-stride write streams, which
+// coalesce on a GPU (consecutive threads = consecutive cells) and let the CPU's prefetchers run,
+// whereas an array-of-structures (cell-major) layout makes every pulled value a separate cache
+// line. Two arrays (A read, B written, swapped each step) make the pull race-free without
+// ordering tricks and make the result independent of the thread count.
+//
+// Collision (why TRT): the spout jet needs lattice viscosities near the stability limit
+// (tau -> 1/2). TRT (Ginzburg, d'Humieres & Kuzmin 2008, "Two-relaxation-time lattice
+// Boltzmann scheme", Commun. Comput. Phys. 3) relaxes the even and odd parts of each pair
+// (q, qbar) with omega+ (viscosity) and omega- (free). With the "magic" parameter
+// Lambda = (1/omega+ - 1/2)(1/omega- - 1/2) = 3/16 the halfway bounce-back wall sits exactly
+// midway for Poiseuille flow independent of viscosity, and Lambda = 1/4 is the most stable.
+// But at fixed Lambda, tau+ -> 1/2 sends omega- = 1/(Lambda/(tau+ - 1/2) + 1/2) -> 0: the odd
+// non-equilibrium modes are left undamped, and the flagship jet (tau+ - 1/2 = 3e-5, raised to
+// ~1e-3 by Smagorinsky) blew up within 120 steps with Lambda = 3/16, 1/4 or 0.01 alike, while BGK
+// (omega- = omega+) ran. So omega- is floored at `om_minus_min` (default 1, i.e. tau- <= 1):
+// with Lambda = 3/16 the magic relation holds for tau+ >= 7/8 (the Poiseuille tests use 0.9),
+// and in the subgrid-dominated jet the odd modes relax at rate 1. om_minus_min = 0: pure TRT.
+//
+// Subgrid (Smagorinsky in LBM after Hou, Sterling, Chen & Doolen 1996, Fields Inst. Commun. 6):
+// nu_eff = nu0 + (C_s Delta)^2 |S|, |S| = sqrt(2 S:S), S = -3/(2 rho tau_eff) Pi_neq (lattice,
+// c_s^2 = 1/3, Delta = dx = 1). Solving tau_eff = tau0 + 3 C_s^2 |S| for tau_eff gives
+//   tau_eff = (tau0 + sqrt(tau0^2 + 18 sqrt(2) C_s^2 |Pi_neq| / rho)) / 2,
+// with |Pi_neq| = sqrt(Pi_ab Pi_ab), Pi_ab = sum_q c_qa c_qb (f_q - f_q^eq) — local, no
+// finite differences. Lambda is kept fixed, so omega- follows tau_eff. C_s = 0 turns it off.
+// The O(F u) forcing correction to Pi_neq is neglected (small next to the jet's strain).
+//
+// Forcing (Guo, Zheng & Shi 2002, Phys. Rev. E 65, 046308), split into TRT parts:
+//   u = (sum f c + F/2) / rho,
+//   S_q = w_q [3 (c_q - u).F + 9 (c_q.u)(c_q.F)]:  even part S+ = w (9 (c.u)(c.F) - 3 u.F),
+//   odd part S- = 3 w (c.F), added with factors (1 - omega+/2), (1 - omega-/2).
+// With this the lattice momentum grows by exactly F per step (tested).
+#pragma once
+#include <cstdint>
+
+#include "kokkos_compat.hpp"
+
+#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__clang__)
+#define SPOUTFLOW_UNROLL _Pragma("unroll")
+#elif defined(__GNUC__)
+#define SPOUTFLOW_UNROLL _Pragma("GCC unroll 20")
+#else
+#define SPOUTFLOW_UNROLL
+#endif
+
+namespace spoutflow {
+
+// D3Q19: q = 0 rest; 1..6 axis pairs; 7..18 face-diagonal pairs. Opposites are adjacent:
+// opp(q) = q + 1 for odd q, q - 1 for even q > 0 (the TRT pair loop relies on it).
+namespace d3q19 {
+constexpr int Q = 19;
+KOKKOS_INLINE_FUNCTION constexpr int cx(int q) {
+  constexpr int c[Q] = {0, 1, -1, 0, 0, 0, 0, 1, -1, 1, -1, 1, -1, 1, -1, 0, 0, 0, 0};
+  return c[q];
+}
+KOKKOS_INLINE_FUNCTION constexpr int cy(int q) {
+  constexpr int c[Q] = {0, 0, 0, 1, -1, 0, 0, 1, -1, -1, 1, 0, 0, 0, 0, 1, -1, 1, -1};
+  return c[q];
+}
+KOKKOS_INLINE_FUNCTION constexpr int cz(int q) {
+  constexpr int c[Q] = {0, 0, 0, 0, 0, 1, -1, 0, 0, 0, 0, 1, -1, -1, 1, 1, -1, -1, 1};
+  return c[q];
+}
+KOKKOS_INLINE_FUNCTION constexpr int opp(int q) { return q == 0 ? 0 : ((q & 1) ? q + 1 : q - 1); }
+template <class Real>
+KOKKOS_INLINE_FUNCTION constexpr Real w(int q) {
+  return q == 0 ? Real(1) / Real(3) : (q <= 6 ? Real(1) / Real(18) : Real(1) / Real(36));
+}
+constexpr double cs2 = 1.0 / 3.0;   // lattice speed of sound squared
+}  // namespace d3q19
+
+// Cell flags (one byte per cell).
+enum LatticeFlag : std::uint8_t {
+  lattice_solid = 0,      // not computed; populations stay at rest equilibrium, u = 0
+  lattice_bulk = 1,       // all 18 links to fluid cells without a wall or seam: bulk kernel
+  lattice_boundary = 2    // fluid with at least one wall link or periodic seam: sparse pass
+};
+
+// Second-order equilibrium f_q^eq = w_q rho (1 + 3 c.u + 9/2 (c.u)^2 - 3/2 u.u).
+template <class Real>
+KOKKOS_INLINE_FUNCTION Real equilibrium(int q, Real rho, Real ux, Real uy, Real uz) {
+  const Real cu = Real(d3q19::cx(q)) * ux + Real(d3q19::cy(q)) * uy + Real(d3q19::cz(q)) * uz;
+  const Real uu = ux * ux + uy * uy + uz * uz;
+  return d3q19::w<Real>(q) * rho * (Real(1) + Real(3) * cu + Real(4.5) * cu * cu - Real(1.5) * uu);
+}
+
+// Collision parameters in lattice units, trivially copyable into kernels.
+template <class Real>
+struct TrtParams {
+  Real tau0 = Real(1);          // molecular relaxation time, 3 nu_lb + 1/2
+  Real lambda = Real(3) / Real(16);
+  Real smag = Real(0);          // 18 sqrt(2) C_s^2 (0: no subgrid model)
+  Real om_minus_min = Real(1);  // floor on omega- (see the header comment); 0: pure TRT
+};
+template <class Real>
+TrtParams<Real> make_trt_params(double tau0, double lambda, double smagorinsky_cs, double omega_minus_min = 1.0) {
+  TrtParams<Real> p;
+  p.tau0 = Real(tau0);
+  p.lambda = Real(lambda);
+  p.smag = Real(18.0 * 1.4142135623730951 * smagorinsky_cs * smagorinsky_cs);
+  p.om_minus_min = Real(omega_minus_min);
+  return p;
+}
+
+// TRT + Smagorinsky + Guo collision of one cell, in place: f holds the streamed (pre-collision)
+// populations on entry and the post-collision ones on exit; rho and u (the Guo-shifted
+// velocity, the physical one) are returned. Fx..Fz: force density (lattice units).
+template <class Real, bool Force>
+KOKKOS_INLINE_FUNCTION void collide(Real (&f)[d3q19::Q], const TrtParams<Real>& p, Real Fx, Real Fy, Real Fz,
+                                    Real& rho, Real& ux, Real& uy, Real& uz) {
+  using namespace d3q19;
+  Real r = Real(0), jx = Real(0), jy = Real(0), jz = Real(0);
+  SPOUTFLOW_UNROLL
+  for (int q = 0; q < Q; ++q) {
+    r += f[q];
+    jx += Real(cx(q)) * f[q];
+    jy += Real(cy(q)) * f[q];
+    jz += Real(cz(q)) * f[q];
+  }
+  if (Force) {
+    jx += Real(0.5) * Fx;
+    jy += Real(0.5) * Fy;
+    jz += Real(0.5) * Fz;
+  }
+  const Real inv_r = Real(1) / r;
+  ux = jx * inv_r;
+  uy = jy * inv_r;
+  uz = jz * inv_r;
+  rho = r;
+  const Real uu = ux * ux + uy * uy + uz * uz;
+
+  Real tau = p.tau0;
+  if (p.smag > Real(0)) {
+    // Pi_neq = sum c c f - (rho c_s^2 I + rho u u): the second moment of f^eq is exact.
+    Real pxx = Real(0), pyy = Real(0), pzz = Real(0), pxy = Real(0), pxz = Real(0), pyz = Real(0);
+    SPOUTFLOW_UNROLL
+    for (int q = 1; q < Q; ++q) {
+      const Real x = Real(cx(q)), y = Real(cy(q)), z = Real(cz(q));
+      pxx += x * x * f[q];
+      pyy += y * y * f[q];
+      pzz += z * z * f[q];
+      pxy += x * y * f[q];
+      pxz += x * z * f[q];
+      pyz += y * z * f[q];
+    }
+    const Real rc = r * Real(cs2);
+    pxx -= rc + r * ux * ux;
+    pyy -= rc + r * uy * uy;
+    pzz -= rc + r * uz * uz;
+    pxy -= r * ux * uy;
+    pxz -= r * ux * uz;
+    pyz -= r * uy * uz;
+    const Real pi2 = pxx * pxx + pyy * pyy + pzz * pzz + Real(2) * (pxy * pxy + pxz * pxz + pyz * pyz);
+    tau = Real(0.5) * (p.tau0 + kmath::sqrt(p.tau0 * p.tau0 + p.smag * kmath::sqrt(pi2) * inv_r));
+  }
+  const Real om_p = Real(1) / tau;
+  const Real om_m = p.lambda > Real(0) ? kmath::max(p.om_minus_min, Real(1) / (p.lambda / (tau - Real(0.5)) + Real(0.5))) : om_p;   // lambda <= 0: BGK
+  const Real gp = Real(1) - Real(0.5) * om_p, gm = Real(1) - Real(0.5) * om_m;
+  const Real base = Real(1) - Real(1.5) * uu;
+  const Real uF = ux * Fx + uy * Fy + uz * Fz;
+
+  // rest population: even only
+  {
+    const Real w0 = w<Real>(0);
+    Real d = -om_p * (f[0] - w0 * r * base);
+    if (Force) d += gp * w0 * (Real(-3) * uF);
+    f[0] += d;
+  }
+  SPOUTFLOW_UNROLL
+  for (int q = 1; q < Q; q += 2) {
+    const Real wq = w<Real>(q);
+    const Real x = Real(cx(q)), y = Real(cy(q)), z = Real(cz(q));
+    const Real cu = x * ux + y * uy + z * uz;
+    const Real fp = Real(0.5) * (f[q] + f[q + 1]), fm = Real(0.5) * (f[q] - f[q + 1]);
+    const Real ep = wq * r * (base + Real(4.5) * cu * cu), em = wq * r * Real(3) * cu;
+    Real dp = -om_p * (fp - ep), dm = -om_m * (fm - em);
+    if (Force) {
+      const Real cF = x * Fx + y * Fy + z * Fz;
+      dp += gp * wq * (Real(9) * cu * cF - Real(3) * uF);
+      dm += gm * wq * Real(3) * cF;
+    }
+    f[q] += dp + dm;
+    f[q + 1] += dp - dm;
+  }
+}
+
+// The lattice dimensions and the linear cell index n = i + nx (j + ny k).
+struct LatticeDims {
+  int nx = 0, ny = 0, nz = 0;
+  KOKKOS_INLINE_FUNCTION std::int64_t ncell() const { return std::int64_t(nx) * ny * nz; }
+  KOKKOS_INLINE_FUNCTION int index(int i, int j, int k) const { return i + nx * (j + ny * k); }
+  // pull offset: the source of f_q at cell n is n - offset(q) (bulk cells only: no wrap)
+  KOKKOS_INLINE_FUNCTION int offset(int q) const { return d3q19::cx(q) + nx * (d3q19::cy(q) + ny * d3q19::cz(q)); }
+};
+
+template <class Real, class Mem>
+using PopulationView = Kokkos::View<Real**, Kokkos::LayoutLeft, Mem>;    // (ncell, 19)
+template <class Real, class Mem>
+using CellVectorView = Kokkos::View<Real**, Kokkos::LayoutLeft, Mem>;    // (ncell, 3)
+
+// Fused pull stream + collide over the bulk cells (flag == lattice_bulk): branch-free in the
+// fluid path (the flag test is uniform over large regions). Reads fsrc, writes fdst, rho, u.
+// force: (ncell, 3) lattice force density, read only when Force.
+template <class Real, bool Force, class Exec, class Mem>
+void stream_collide_bulk(const Exec& exec, const LatticeDims& dims, const Kokkos::View<const std::uint8_t*, Mem>& flags,
+                         const PopulationView<Real, Mem>& fsrc, const PopulationView<Real, Mem>& fdst,
+                         const Kokkos::View<Real*, Mem>& rho, const CellVectorView<Real, Mem>& u,
+                         const CellVectorView<Real, Mem>& force, const TrtParams<Real>& p) {
+  static_assert(Kokkos::SpaceAccessibility<Exec, Mem>::accessible, "lattice views must be accessible from Exec");
+  struct Offsets { int v[d3q19::Q]; } offs;   // precomputed pull offsets (a plain array cannot be captured by value)
+  for (int q = 0; q < d3q19::Q; ++q) offs.v[q] = dims.offset(q);
+  const int n = int(dims.ncell());
+  auto kernel = KOKKOS_LAMBDA(const int c) {
+    if (flags(c) != lattice_bulk) return;
+    Real f[d3q19::Q];
+    SPOUTFLOW_UNROLL
+    for (int q = 0; q < d3q19::Q; ++q) f[q] = fsrc(c - offs.v[q], q);
+    Real Fx = Real(0), Fy = Real(0), Fz = Real(0);
+    if (Force) { Fx = force(c, 0); Fy = force(c, 1); Fz = force(c, 2); }
+    Real r, ux, uy, uz;
+    collide<Real, Force>(f, p, Fx, Fy, Fz, r, ux, uy, uz);
+    SPOUTFLOW_UNROLL
+    for (int q = 0; q < d3q19::Q; ++q) fdst(c, q) = f[q];
+    rho(c) = r;
+    u(c, 0) = ux;
+    u(c, 1) = uy;
+    u(c, 2) = uz;
+  };
+  Kokkos::parallel_for("spoutflow::lattice::stream_collide_bulk", Kokkos::RangePolicy<Exec>(exec, 0, n), kernel);
+}
+
+}  // namespace spoutflow

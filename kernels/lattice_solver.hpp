@@ -1,0 +1,235 @@
+// lattice_solver.hpp: the gas lattice driver — owns populations (A/B), macroscopic fields, the
+// force density and the averaged velocity; steps the bulk kernel and the sparse boundary pass;
+// runs to a (statistically) steady state or time-averages; checks the field.
+//
+// Public state (for I/O, checkpoints and coupling; all lattice units, device Views):
+//   geom            LatticeGeometry: flags (ncell), wall links (nb, 19)
+//   f, f_next       populations (ncell, 19), LayoutLeft; f holds the current (post-collision) state
+//   rho (ncell)     density; u (ncell, 3) velocity (Guo-shifted), 0 in solid cells
+//   force (ncell,3) force density read by the step when forcing is on (set_forcing(true))
+//   u_avg (ncell,3) time-averaged velocity from average()
+// A restart needs f, steps() and the options; rho and u are recomputed by the next step except
+// the outlet's u, which is read from u: save u too for a bit-identical restart.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "lattice_d3q19.hpp"
+#include "lattice_geometry.hpp"
+#include "lattice_units.hpp"
+
+namespace spoutflow {
+
+struct LatticeOptions {
+  double lambda = 3.0 / 16.0;          // TRT magic parameter; <= 0: BGK
+  double omega_minus_min = 1.0;        // floor on TRT's omega- (lattice_d3q19.hpp); 0: pure TRT
+  bool interpolated_bounce_back = true;
+  double outlet_density = 1.0;         // lattice density at the pressure outlet
+  long long inlet_ramp_steps = 0;      // inlet velocity ramps linearly from 0 over these steps
+  LatticeFieldLimits limits;           // used by check() and by run_to_steady()/average()
+};
+
+struct LatticeSteadyResult {
+  bool converged = false;
+  long long steps = 0;                 // steps taken by this call
+  double residual = 0;                 // last max|u - u_prev| / max|u| over a check interval
+};
+
+template <class Real, class Exec = Kokkos::DefaultExecutionSpace>
+class LatticeSolver {
+ public:
+  using execution_space = Exec;
+  using memory_space = typename Exec::memory_space;
+  using Pop = PopulationView<Real, memory_space>;
+  using Vec = CellVectorView<Real, memory_space>;
+
+  LatticeGeometry<Real, memory_space> geom;
+  Pop f, f_next;
+  Kokkos::View<Real*, memory_space> rho;
+  Vec u, force, u_avg;
+
+  LatticeSolver(const LatticeGeometry<Real, memory_space>& g, const LatticeUnits& units, const LatticeOptions& opt = {},
+                const Exec& exec = Exec())
+      : geom(g), units_(units), opt_(opt), exec_(exec) {
+    const int n = int(g.dims.ncell());
+    f = Pop("spoutflow::lattice::f", n, d3q19::Q);
+    f_next = Pop("spoutflow::lattice::f_next", n, d3q19::Q);
+    rho = Kokkos::View<Real*, memory_space>("spoutflow::lattice::rho", n);
+    u = Vec("spoutflow::lattice::u", n, 3);
+    force = Vec("spoutflow::lattice::force", n, 3);
+    u_avg = Vec("spoutflow::lattice::u_avg", n, 3);
+    params_ = make_trt_params<Real>(units.tau, opt.lambda, units.smagorinsky, opt.omega_minus_min);
+    Kokkos::deep_copy(rho, Real(1));
+    set_equilibrium();
+  }
+
+  // Populations at equilibrium with the current rho and u (fluid cells); solid cells at rest, u = 0.
+  void set_equilibrium() {
+    const auto fl = geom.flags;
+    const auto ff = f, fn = f_next;
+    const auto r = rho;
+    const auto uu = u;
+    auto kernel = KOKKOS_LAMBDA(const int c) {
+      const bool fluid = fl(c) != lattice_solid;
+      if (!fluid) { r(c) = Real(1); uu(c, 0) = uu(c, 1) = uu(c, 2) = Real(0); }
+      for (int q = 0; q < d3q19::Q; ++q) {
+        const Real e = equilibrium<Real>(q, r(c), uu(c, 0), uu(c, 1), uu(c, 2));
+        ff(c, q) = e;
+        fn(c, q) = e;
+      }
+    };
+    Kokkos::parallel_for("spoutflow::lattice::set_equilibrium",
+                         Kokkos::RangePolicy<Exec>(exec_, 0, int(geom.dims.ncell())), kernel);
+    exec_.fence();
+  }
+  // Uniform state (lattice units) everywhere in the fluid.
+  void set_uniform(double rho0, double ux, double uy, double uz) {
+    Kokkos::deep_copy(rho, Real(rho0));
+    const auto uu = u;
+    auto kernel = KOKKOS_LAMBDA(const int c) {
+      uu(c, 0) = Real(ux);
+      uu(c, 1) = Real(uy);
+      uu(c, 2) = Real(uz);
+    };
+    Kokkos::parallel_for("spoutflow::lattice::set_uniform", Kokkos::RangePolicy<Exec>(exec_, 0, int(geom.dims.ncell())),
+                         kernel);
+    set_equilibrium();
+  }
+
+  // Forcing on: the step reads `force` (lattice force density, see LatticeForceDeposit).
+  void set_forcing(bool on) { forcing_ = on; }
+  bool forcing() const { return forcing_; }
+
+  void step(long long n = 1) {
+    for (long long s = 0; s < n; ++s) {
+      const Real ramp = opt_.inlet_ramp_steps > 0
+                            ? Real(std::fmin(1.0, double(steps_ + 1) / double(opt_.inlet_ramp_steps)))
+                            : Real(1);
+      const Kokkos::View<const std::uint8_t*, memory_space> fl = geom.flags;
+      if (forcing_) {
+        stream_collide_bulk<Real, true>(exec_, geom.dims, fl, f, f_next, rho, u, force, params_);
+        stream_collide_boundary<Real, true>(exec_, geom, f, f_next, rho, u, force, params_,
+                                            opt_.interpolated_bounce_back, ramp, Real(opt_.outlet_density));
+      } else {
+        stream_collide_bulk<Real, false>(exec_, geom.dims, fl, f, f_next, rho, u, force, params_);
+        stream_collide_boundary<Real, false>(exec_, geom, f, f_next, rho, u, force, params_,
+                                             opt_.interpolated_bounce_back, ramp, Real(opt_.outlet_density));
+      }
+      std::swap(f, f_next);
+      ++steps_;
+    }
+    exec_.fence();
+  }
+
+  // Steps until max|u - u_prev| / max|u| over `check_interval` steps is below `tol` (max norms:
+  // order-independent reductions, so the stop step is the same on any thread count), or
+  // `max_steps`. The field is checked at every check (throws LatticeFieldError).
+  LatticeSteadyResult run_to_steady(long long check_interval, double tol, long long max_steps) {
+    LatticeSteadyResult res;
+    Vec prev("spoutflow::lattice::u_prev", u.extent(0), 3);
+    Kokkos::deep_copy(prev, u);
+    while (res.steps < max_steps) {
+      const long long n = std::min(check_interval, max_steps - res.steps);
+      step(n);
+      res.steps += n;
+      check();
+      res.residual = relative_change(prev);
+      Kokkos::deep_copy(prev, u);
+      if (res.residual < tol) { res.converged = true; break; }
+    }
+    return res;
+  }
+
+  // u_avg = mean of u over `steps` steps, sampled every `every` steps (field checked per sample).
+  void average(long long steps, long long every = 1) {
+    Kokkos::deep_copy(u_avg, Real(0));
+    const auto ua = u_avg;
+    const auto uu = u;
+    long long samples = 0;
+    for (long long s = 0; s < steps; s += every) {
+      step(std::min(every, steps - s));
+      check();
+      auto acc = KOKKOS_LAMBDA(const int c) {
+        for (int d = 0; d < 3; ++d) ua(c, d) += uu(c, d);
+      };
+      Kokkos::parallel_for("spoutflow::lattice::average_accumulate",
+                           Kokkos::RangePolicy<Exec>(exec_, 0, int(u.extent(0))), acc);
+      ++samples;
+    }
+    const Real inv = samples > 0 ? Real(1) / Real(samples) : Real(0);
+    auto scale = KOKKOS_LAMBDA(const int c) {
+      for (int d = 0; d < 3; ++d) ua(c, d) *= inv;
+    };
+    Kokkos::parallel_for("spoutflow::lattice::average_scale", Kokkos::RangePolicy<Exec>(exec_, 0, int(u.extent(0))),
+                         scale);
+    exec_.fence();
+  }
+
+  LatticeFieldStats check() const {
+    const Kokkos::View<const std::uint8_t*, memory_space> fl = geom.flags;
+    return check_lattice_field<Real>(exec_, fl, rho, u, steps_, opt_.limits);
+  }
+
+  // max|u - prev| / max|u| over the fluid cells.
+  double relative_change(const Vec& prev) const {
+    const auto fl = geom.flags;
+    const auto uu = u;
+    double dmax = 0, umax = 0;
+    auto kd = KOKKOS_LAMBDA(const int c, double& m) {
+      if (fl(c) == lattice_solid) return;
+      for (int d = 0; d < 3; ++d) {
+        const double v = kmath::abs(double(uu(c, d)) - double(prev(c, d)));
+        if (v > m) m = v;
+      }
+    };
+    auto ku = KOKKOS_LAMBDA(const int c, double& m) {
+      if (fl(c) == lattice_solid) return;
+      for (int d = 0; d < 3; ++d) {
+        const double v = kmath::abs(double(uu(c, d)));
+        if (v > m) m = v;
+      }
+    };
+    const int n = int(u.extent(0));
+    Kokkos::parallel_reduce("spoutflow::lattice::residual_du", Kokkos::RangePolicy<Exec>(exec_, 0, n), kd,
+                            Kokkos::Max<double>(dmax));
+    Kokkos::parallel_reduce("spoutflow::lattice::residual_u", Kokkos::RangePolicy<Exec>(exec_, 0, n), ku,
+                            Kokkos::Max<double>(umax));
+    return umax > 0 ? dmax / umax : dmax;
+  }
+
+  // Host copies (lattice units).
+  typename Vec::HostMirror host_velocity() const {
+    auto h = Kokkos::create_mirror_view(u);
+    Kokkos::deep_copy(h, u);
+    return h;
+  }
+  typename Pop::HostMirror host_populations() const {
+    auto h = Kokkos::create_mirror_view(f);
+    Kokkos::deep_copy(h, f);
+    return h;
+  }
+
+  long long steps() const { return steps_; }
+  void set_steps(long long s) { steps_ = s; }   // restart
+  const LatticeUnits& units() const { return units_; }
+  const LatticeOptions& options() const { return opt_; }
+  const TrtParams<Real>& trt() const { return params_; }
+  const Exec& exec() const { return exec_; }
+
+  // Bytes per cell of the solver's arrays (2 x 19 populations, rho, u, force, u_avg, flag) and
+  // moved per bulk cell update (19 reads + 19 writes, flag, rho + u writes, force when on).
+  static double bytes_per_cell() { return (2.0 * d3q19::Q + 1.0 + 9.0) * sizeof(Real) + 1.0; }
+  static double bytes_per_update(bool with_force) { return (2.0 * d3q19::Q + 4.0 + (with_force ? 3.0 : 0.0)) * sizeof(Real) + 1.0; }
+
+ private:
+  LatticeUnits units_;
+  LatticeOptions opt_;
+  Exec exec_;
+  TrtParams<Real> params_;
+  bool forcing_ = false;
+  long long steps_ = 0;
+};
+
+}  // namespace spoutflow
