@@ -50,6 +50,12 @@
 #else
 #define SPOUTFLOW_UNROLL
 #endif
+// Vectorise a host loop across cells (Kokkos' OpenMP backend compiles with -fopenmp).
+#if defined(_OPENMP) && !defined(__CUDA_ARCH__) && !defined(__HIP_DEVICE_COMPILE__)
+#define SPOUTFLOW_SIMD _Pragma("omp simd")
+#else
+#define SPOUTFLOW_SIMD
+#endif
 
 namespace spoutflow {
 
@@ -110,11 +116,11 @@ TrtParams<Real> make_trt_params(double tau0, double lambda, double smagorinsky_c
   return p;
 }
 
-// TRT + Smagorinsky + Guo collision of one cell, in place: f holds the streamed (pre-collision)
+// TRT (+ Smagorinsky when Smag) (+ Guo when Force) collision of one cell, in place: f holds the streamed (pre-collision)
 // populations on entry and the post-collision ones on exit; rho and u (the Guo-shifted
 // velocity, the physical one) are returned. Fx..Fz: force density (lattice units).
-template <class Real, bool Force>
-KOKKOS_INLINE_FUNCTION void collide(Real (&f)[d3q19::Q], const TrtParams<Real>& p, Real Fx, Real Fy, Real Fz,
+template <class Real, bool Force, bool Smag>
+KOKKOS_FORCEINLINE_FUNCTION void collide(Real (&f)[d3q19::Q], const TrtParams<Real>& p, Real Fx, Real Fy, Real Fz,
                                     Real& rho, Real& ux, Real& uy, Real& uz) {
   using namespace d3q19;
   Real r = Real(0), jx = Real(0), jy = Real(0), jz = Real(0);
@@ -138,7 +144,7 @@ KOKKOS_INLINE_FUNCTION void collide(Real (&f)[d3q19::Q], const TrtParams<Real>& 
   const Real uu = ux * ux + uy * uy + uz * uz;
 
   Real tau = p.tau0;
-  if (p.smag > Real(0)) {
+  if (Smag) {   // compile-time: the cell loop stays branch-free (vectorisable)
     // Pi_neq = sum c c f - (rho c_s^2 I + rho u u): the second moment of f^eq is exact.
     Real pxx = Real(0), pyy = Real(0), pzz = Real(0), pxy = Real(0), pxz = Real(0), pyz = Real(0);
     SPOUTFLOW_UNROLL
@@ -162,7 +168,8 @@ KOKKOS_INLINE_FUNCTION void collide(Real (&f)[d3q19::Q], const TrtParams<Real>& 
     tau = Real(0.5) * (p.tau0 + kmath::sqrt(p.tau0 * p.tau0 + p.smag * kmath::sqrt(pi2) * inv_r));
   }
   const Real om_p = Real(1) / tau;
-  const Real om_m = p.lambda > Real(0) ? kmath::max(p.om_minus_min, Real(1) / (p.lambda / (tau - Real(0.5)) + Real(0.5))) : om_p;   // lambda <= 0: BGK
+  const Real om_trt = kmath::max(p.om_minus_min, Real(1) / (p.lambda / (tau - Real(0.5)) + Real(0.5)));
+  const Real om_m = p.lambda > Real(0) ? om_trt : om_p;   // lambda <= 0: BGK
   const Real gp = Real(1) - Real(0.5) * om_p, gm = Real(1) - Real(0.5) * om_m;
   const Real base = Real(1) - Real(1.5) * uu;
   const Real uF = ux * Fx + uy * Fy + uz * Fz;
@@ -206,35 +213,82 @@ using PopulationView = Kokkos::View<Real**, Kokkos::LayoutLeft, Mem>;    // (nce
 template <class Real, class Mem>
 using CellVectorView = Kokkos::View<Real**, Kokkos::LayoutLeft, Mem>;    // (ncell, 3)
 
-// Fused pull stream + collide over the bulk cells (flag == lattice_bulk): branch-free in the
-// fluid path (the flag test is uniform over large regions). Reads fsrc, writes fdst, rho, u.
-// force: (ncell, 3) lattice force density, read only when Force.
-template <class Real, bool Force, class Exec, class Mem>
+// Cells per work item of the bulk kernel: 1 on a GPU (one thread per cell, coalesced), a block
+// on host spaces (see stream_collide_bulk).
+template <class Exec>
+struct LatticeBulkBlock {
+  static constexpr int value =
+      Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Exec::memory_space>::accessible ? 128 : 1;
+};
+
+// Fused pull stream + collide over the bulk cells (flag == lattice_bulk). Reads fsrc, writes
+// fdst, rho, u. force: (ncell, 3) lattice force density, read only when Force.
+// Every bulk cell c lies in [index(1,1,1), index(nx-2,ny-2,nz-2)], where c - offset(q) is inside
+// the lattice for every q, so the kernel runs over that range without index checks; within a
+// block the span from the first to the last bulk cell is computed, and only bulk cells stored.
+// On the host a work item is a block of B cells in three passes — gather each q's B pulled
+// values (one unit-stride stream at a time), collide the B cells from that buffer (L1, and a
+// loop the compiler can vectorise across cells), scatter each q — because 19 + 19 + 4
+// interleaved streams per cell overwhelm the CPU's prefetchers (measured ~4 MLUPS, latency
+// bound, with one cell per item). On a GPU B = 1 and this is the plain one-cell kernel.
+template <class Real, bool Force, bool Smag, class Exec, class Mem>
 void stream_collide_bulk(const Exec& exec, const LatticeDims& dims, const Kokkos::View<const std::uint8_t*, Mem>& flags,
                          const PopulationView<Real, Mem>& fsrc, const PopulationView<Real, Mem>& fdst,
                          const Kokkos::View<Real*, Mem>& rho, const CellVectorView<Real, Mem>& u,
                          const CellVectorView<Real, Mem>& force, const TrtParams<Real>& p) {
   static_assert(Kokkos::SpaceAccessibility<Exec, Mem>::accessible, "lattice views must be accessible from Exec");
+  constexpr int B = LatticeBulkBlock<Exec>::value;
   struct Offsets { int v[d3q19::Q]; } offs;   // precomputed pull offsets (a plain array cannot be captured by value)
   for (int q = 0; q < d3q19::Q; ++q) offs.v[q] = dims.offset(q);
-  const int n = int(dims.ncell());
-  auto kernel = KOKKOS_LAMBDA(const int c) {
-    if (flags(c) != lattice_bulk) return;
-    Real f[d3q19::Q];
-    SPOUTFLOW_UNROLL
-    for (int q = 0; q < d3q19::Q; ++q) f[q] = fsrc(c - offs.v[q], q);
-    Real Fx = Real(0), Fy = Real(0), Fz = Real(0);
-    if (Force) { Fx = force(c, 0); Fy = force(c, 1); Fz = force(c, 2); }
-    Real r, ux, uy, uz;
-    collide<Real, Force>(f, p, Fx, Fy, Fz, r, ux, uy, uz);
-    SPOUTFLOW_UNROLL
-    for (int q = 0; q < d3q19::Q; ++q) fdst(c, q) = f[q];
-    rho(c) = r;
-    u(c, 0) = ux;
-    u(c, 1) = uy;
-    u(c, 2) = uz;
+  if (dims.nx < 3 || dims.ny < 3 || dims.nz < 3) return;   // no bulk cell possible
+  const int lo = dims.index(1, 1, 1), hi = dims.index(dims.nx - 2, dims.ny - 2, dims.nz - 2) + 1;
+  const int nblock = (hi - lo + B - 1) / B;
+  auto kernel = KOKKOS_LAMBDA(const int blk) {
+    const int c0 = lo + blk * B;
+    const int len = kmath::min(B, hi - c0);
+    Real buf[d3q19::Q][B];
+    Real rb[B], uxb[B], uyb[B], uzb[B];
+    // Store only the bulk cells, as runs of consecutive bulk cells (a row's bulk cells are
+    // contiguous), so every store loop stays unit-stride; other cells are left untouched.
+    int run_start[B / 2 + 1], run_len[B / 2 + 1];
+    int nrun = 0;
+    for (int l = 0; l < len;) {
+      while (l < len && flags(c0 + l) != lattice_bulk) ++l;
+      const int st = l;
+      while (l < len && flags(c0 + l) == lattice_bulk) ++l;
+      if (l > st) { run_start[nrun] = st; run_len[nrun] = l - st; ++nrun; }
+    }
+    if (nrun == 0) return;
+    const int l0 = run_start[0], l1 = run_start[nrun - 1] + run_len[nrun - 1];   // span computed
+    for (int q = 0; q < d3q19::Q; ++q) {
+      const Real* s = &fsrc(c0 - offs.v[q], q);
+      for (int l = l0; l < l1; ++l) buf[q][l] = s[l];
+    }
+    SPOUTFLOW_SIMD
+    for (int l = l0; l < l1; ++l) {
+      Real f[d3q19::Q];
+      SPOUTFLOW_UNROLL
+      for (int q = 0; q < d3q19::Q; ++q) f[q] = buf[q][l];
+      Real Fx = Real(0), Fy = Real(0), Fz = Real(0);
+      if (Force) { Fx = force(c0 + l, 0); Fy = force(c0 + l, 1); Fz = force(c0 + l, 2); }
+      collide<Real, Force, Smag>(f, p, Fx, Fy, Fz, rb[l], uxb[l], uyb[l], uzb[l]);
+      SPOUTFLOW_UNROLL
+      for (int q = 0; q < d3q19::Q; ++q) buf[q][l] = f[q];
+    }
+    for (int q = 0; q < d3q19::Q; ++q) {
+      Real* d = &fdst(c0, q);
+      for (int r = 0; r < nrun; ++r)
+        for (int l = run_start[r]; l < run_start[r] + run_len[r]; ++l) d[l] = buf[q][l];
+    }
+    for (int r = 0; r < nrun; ++r)
+      for (int l = run_start[r]; l < run_start[r] + run_len[r]; ++l) {
+        rho(c0 + l) = rb[l];
+        u(c0 + l, 0) = uxb[l];
+        u(c0 + l, 1) = uyb[l];
+        u(c0 + l, 2) = uzb[l];
+      }
   };
-  Kokkos::parallel_for("spoutflow::lattice::stream_collide_bulk", Kokkos::RangePolicy<Exec>(exec, 0, n), kernel);
+  Kokkos::parallel_for("spoutflow::lattice::stream_collide_bulk", Kokkos::RangePolicy<Exec>(exec, 0, nblock), kernel);
 }
 
 }  // namespace spoutflow

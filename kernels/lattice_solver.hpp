@@ -107,16 +107,12 @@ class LatticeSolver {
       const Real ramp = opt_.inlet_ramp_steps > 0
                             ? Real(std::fmin(1.0, double(steps_ + 1) / double(opt_.inlet_ramp_steps)))
                             : Real(1);
-      const Kokkos::View<const std::uint8_t*, memory_space> fl = geom.flags;
-      if (forcing_) {
-        stream_collide_bulk<Real, true>(exec_, geom.dims, fl, f, f_next, rho, u, force, params_);
-        stream_collide_boundary<Real, true>(exec_, geom, f, f_next, rho, u, force, params_,
-                                            opt_.interpolated_bounce_back, ramp, Real(opt_.outlet_density));
-      } else {
-        stream_collide_bulk<Real, false>(exec_, geom.dims, fl, f, f_next, rho, u, force, params_);
-        stream_collide_boundary<Real, false>(exec_, geom, f, f_next, rho, u, force, params_,
-                                             opt_.interpolated_bounce_back, ramp, Real(opt_.outlet_density));
-      }
+      const Real rout = Real(opt_.outlet_density);
+      const bool smag = params_.smag > Real(0);
+      if (forcing_ && smag) launch<true, true>(ramp, rout);
+      else if (forcing_) launch<true, false>(ramp, rout);
+      else if (smag) launch<false, true>(ramp, rout);
+      else launch<false, false>(ramp, rout);
       std::swap(f, f_next);
       ++steps_;
     }
@@ -222,6 +218,15 @@ class LatticeSolver {
   // moved per bulk cell update (19 reads + 19 writes, flag, rho + u writes, force when on).
   static double bytes_per_cell() { return (2.0 * d3q19::Q + 1.0 + 9.0) * sizeof(Real) + 1.0; }
   static double bytes_per_update(bool with_force) { return (2.0 * d3q19::Q + 4.0 + (with_force ? 3.0 : 0.0)) * sizeof(Real) + 1.0; }
+
+  // One step's two kernels (public: kernels are not launched from private members, STYLE).
+  template <bool Force, bool Smag>
+  void launch(Real ramp, Real rho_out) {
+    const Kokkos::View<const std::uint8_t*, memory_space> fl = geom.flags;
+    stream_collide_bulk<Real, Force, Smag>(exec_, geom.dims, fl, f, f_next, rho, u, force, params_);
+    stream_collide_boundary<Real, Force, Smag>(exec_, geom, f, f_next, rho, u, force, params_,
+                                               opt_.interpolated_bounce_back, ramp, rho_out);
+  }
 
  private:
   LatticeUnits units_;

@@ -99,7 +99,9 @@ double poiseuille_error(int R, bool interpolated, long long& steps) {
   auto geom = build_lattice_geometry<double, Mem>(sdf, box, LatticeInlet{}, 1.0);
   LatticeOptions opt;
   opt.interpolated_bounce_back = interpolated;
-  LatticeSolver<double> s(geom, unit_lattice(tau), opt);
+  // Serial: these lattices have 100 to 4600 cells, where an OpenMP fork/join per kernel costs
+  // more than the work (and spins badly on a loaded machine). Serial == OpenMP is tested below.
+  LatticeSolver<double, Kokkos::Serial> s(geom, unit_lattice(tau), opt);
   const double umax = 0.02, F = umax * 4.0 * nu / (double(R) * R);
   {
     auto fh = Kokkos::create_mirror_view(s.force);
@@ -153,7 +155,7 @@ TEST_CASE("lattice: Poiseuille pipe flow converges at second order with interpol
 TEST_CASE("lattice: mass is conserved in a closed box with Smagorinsky", "[lattice]") {
   auto geom = build_lattice_geometry<double, Mem>(AllGas{}, cube(12, 10, 8, false), LatticeInlet{}, 1.0);
   CHECK(geom.n_links[link_noslip] > 0);
-  LatticeSolver<double> s(geom, unit_lattice(0.52, 0.15));
+  LatticeSolver<double, Kokkos::Serial> s(geom, unit_lattice(0.52, 0.15));   // tiny lattice: see Poiseuille
   {
     auto u = Kokkos::create_mirror_view(s.u);
     auto r = Kokkos::create_mirror_view(s.rho);
@@ -177,7 +179,7 @@ TEST_CASE("lattice: mass is conserved in a closed box with Smagorinsky", "[latti
 TEST_CASE("lattice: a uniform flow stays uniform in a periodic box", "[lattice]") {
   auto geom = build_lattice_geometry<double, Mem>(AllGas{}, cube(7, 6, 5, true), LatticeInlet{}, 1.0);
   CHECK(geom.n_links[link_noslip] == 0);
-  LatticeSolver<double> s(geom, unit_lattice(0.6, 0.1));
+  LatticeSolver<double, Kokkos::Serial> s(geom, unit_lattice(0.6, 0.1));   // tiny lattice: see Poiseuille
   const double u0[3] = {0.05, -0.03, 0.02};
   s.set_uniform(1.0, u0[0], u0[1], u0[2]);
   s.step(200);
