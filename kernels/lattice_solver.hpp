@@ -196,12 +196,12 @@ class LatticeSolver {
   }
 
   // Host copies (lattice units).
-  typename Vec::HostMirror host_velocity() const {
+  typename Vec::host_mirror_type host_velocity() const {
     auto h = Kokkos::create_mirror_view(u);
     Kokkos::deep_copy(h, u);
     return h;
   }
-  typename Pop::HostMirror host_populations() const {
+  typename Pop::host_mirror_type host_populations() const {
     auto h = Kokkos::create_mirror_view(f);
     Kokkos::deep_copy(h, f);
     return h;
