@@ -17,7 +17,7 @@
 #include "simulation.hpp"
 
 int main(int argc, char** argv) {
-  std::string scene_path = "scenes/wurster.toml";
+  std::string scene_path = "scenes/wurster_analytic.toml";   // the push alone: no lattice spin-up per run
   long long max_n = 10000000;
   int reps = 3;
   long long models_n = 100000;

@@ -66,6 +66,36 @@ const char* to_string(GasKind k) {
   switch (k) {
     case GasKind::analytic: return "analytic";
     case GasKind::quiescent: return "quiescent";
+    case GasKind::lattice: return "lattice";
+  }
+  return "?";
+}
+const char* to_string(Coupling k) {
+  switch (k) {
+    case Coupling::frozen: return "frozen";
+    case Coupling::transient: return "transient";
+    case Coupling::two_way: return "two-way";
+  }
+  return "?";
+}
+const char* to_string(BounceBack k) {
+  switch (k) {
+    case BounceBack::interpolated: return "interpolated";
+    case BounceBack::simple: return "simple";
+  }
+  return "?";
+}
+const char* to_string(GasInterpolation k) {
+  switch (k) {
+    case GasInterpolation::trilinear: return "trilinear";
+    case GasInterpolation::nearest: return "nearest";
+  }
+  return "?";
+}
+const char* to_string(SdfKind k) {
+  switch (k) {
+    case SdfKind::analytic: return "analytic";
+    case SdfKind::baked: return "baked";
   }
   return "?";
 }
@@ -461,7 +491,7 @@ const std::vector<Section>& schema() {
          }},
         {"gas",
          {
-             choice("model", {GasKind::analytic, GasKind::quiescent}, SCENE_FIELD(gas)),
+             choice("model", {GasKind::analytic, GasKind::lattice, GasKind::quiescent}, SCENE_FIELD(gas)),
              real("density", above(0.0).upto(1e3), "kg/m^3", SCENE_FIELD(gas_density)),
              real("viscosity", above(0.0).upto(1.0), "Pa s", SCENE_FIELD(gas_viscosity)),
              real("spout_velocity", between(0.0, 200.0), "m/s", SCENE_FIELD(spout_velocity)),
@@ -470,8 +500,24 @@ const std::vector<Section>& schema() {
              absent_means(-1.0, real("gap_inflow", at_least(0.0), "m/s", SCENE_FIELD(gap_inflow))),
              absent_means(-1.0, real("fountain_decay", above(0.0), "m", SCENE_FIELD(fountain_decay))),
          }},
+        {"lattice",
+         {
+             integer("cells_across", between(4.0, 1024.0), SCENE_FIELD(lattice.cells_across)),
+             real("mach_limit", above(0.0).upto(0.3), "", SCENE_FIELD(lattice.mach_limit)),
+             real("smagorinsky", between(0.0, 0.5), "", SCENE_FIELD(lattice.smagorinsky)),
+             choice("bounce_back", {BounceBack::interpolated, BounceBack::simple}, SCENE_FIELD(lattice.bounce_back)),
+             choice("interpolation", {GasInterpolation::trilinear, GasInterpolation::nearest},
+                    SCENE_FIELD(lattice.interpolation)),
+             choice("coupling", {Coupling::frozen, Coupling::transient, Coupling::two_way}, SCENE_FIELD(lattice.coupling)),
+             real("spinup_time", between(0.0, 100.0), "s", SCENE_FIELD(lattice.spinup_time)),
+             real("steady_tolerance", between(0.0, 1.0), "", SCENE_FIELD(lattice.steady_tolerance)),
+             real("average_time", between(0.0, 100.0), "s", SCENE_FIELD(lattice.average_time)),
+             absent_means(std::string(), text("field_file", SCENE_FIELD(lattice.field_file))),
+         }},
         {"geometry",
          {
+             choice("sdf", {SdfKind::analytic, SdfKind::baked}, SCENE_FIELD(sdf)),
+             real("sdf_cell", between(1e-5, 0.1), "m", SCENE_FIELD(sdf_cell)),
              real("vessel_diameter", above(0.0), "m", SCENE_FIELD(geometry.vessel_diameter)),
              real("vessel_height", above(0.0), "m", SCENE_FIELD(geometry.vessel_height)),
              real("cone_bottom_diameter", at_least(0.0), "m", SCENE_FIELD(geometry.cone_bottom_diameter)),
@@ -941,6 +987,21 @@ void check_across_keys(const Scene& s, const Report& report) {
     rule.require(s.warmup < s.duration, {"run.warmup", "run.duration"}, "warmup must be < duration");
   }
   rule.require(s.sample_interval >= s.dt, {"run.sample_interval", "run.dt"}, "sample_interval must be >= dt");
+
+  // [geometry] sdf, [lattice]
+  if (s.sdf == SdfKind::baked)
+    rule.require(s.sdf_cell <= 0.5 * g.tube_wall_thickness, {"geometry.sdf_cell", "geometry.tube_wall_thickness"},
+                 "a baked SDF needs two cells across the draft tube wall: sdf_cell <= " +
+                     number(0.5 * g.tube_wall_thickness) + " m");
+  if (s.gas == GasKind::lattice)
+    rule.require(s.drag == DragKind::schiller_naumann, {"gas.model", "particles.drag"},
+                 "the lattice gas runs with drag = \"schiller-naumann\" (stokes and none are for the analytic field)");
+  if (s.sdf == SdfKind::baked)
+    rule.require(s.drag == DragKind::schiller_naumann, {"geometry.sdf", "particles.drag"},
+                 "the baked SDF runs with drag = \"schiller-naumann\"");
+  if (s.gas == GasKind::lattice && !s.lattice.field_file.empty())
+    rule.require(s.lattice.coupling == Coupling::frozen, {"lattice.field_file", "lattice.coupling"},
+                 "a saved field can only be used frozen (coupling = \"frozen\")");
   // [statistics]: the tracking arrays hold step numbers in 32 bits.
   rule.require(!s.statistics.tracking || s.total_steps() < 2147483647,
                {"statistics.tracking", "run.steps", "run.duration", "run.dt"},

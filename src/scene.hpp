@@ -22,7 +22,26 @@ class SceneError : public std::runtime_error {
 enum class Precision { float32, float64 };
 enum class IntegratorKind { exponential, euler, exponential_midpoint };
 enum class DragKind { schiller_naumann, stokes, none };
-enum class GasKind { analytic, quiescent };
+enum class GasKind { analytic, quiescent, lattice };
+enum class Coupling { frozen, transient, two_way };
+enum class BounceBack { interpolated, simple };
+enum class GasInterpolation { trilinear, nearest };
+enum class SdfKind { analytic, baked };
+
+// [lattice]: the lattice Boltzmann gas (gas.model = "lattice"; DESIGN 5.4). Physical values; the
+// solver derives its time step from the Mach limit and refuses unstable setups.
+struct LatticeSpec {
+  std::int64_t cells_across = 32;   // cells across the vessel diameter (dx = D / cells_across)
+  double mach_limit = 0.1;          // largest inlet velocity in lattice units
+  double smagorinsky = 0.1;         // C_s of the subgrid model; 0: none (needs tau well above 1/2)
+  BounceBack bounce_back = BounceBack::interpolated;
+  GasInterpolation interpolation = GasInterpolation::trilinear;
+  Coupling coupling = Coupling::frozen;
+  double spinup_time = 0.1;         // s of gas time before the particles move
+  double steady_tolerance = 1e-3;   // spin-up stops early when max|du|/max|u| per check falls below
+  double average_time = 0.05;       // s over which the frozen field is time-averaged after spin-up
+  std::string field_file;           // a saved gas field (gas_field.h5) to use instead of solving (frozen)
+};
 enum class RegionKind { annulus, tube, cylinder };
 enum class CheckpointWhen { end, none };
 
@@ -85,8 +104,13 @@ struct Scene {
   double gap_inflow = -1.0;         // m/s radial inflow at the tube's outer radius in the gap; < 0: from continuity
   double fountain_decay = -1.0;     // m, decay length of the jet above the tube; < 0: one tube diameter
 
+  // [lattice]
+  LatticeSpec lattice;
+
   // [geometry]
   SpoutBedParams geometry;
+  SdfKind sdf = SdfKind::analytic;  // the wall SDF the push reads: exact, or baked onto a grid
+  double sdf_cell = 1e-3;           // m, node spacing of the baked SDF
 
   // [particles]
   std::int64_t count = 100000;
@@ -137,6 +161,10 @@ const char* to_string(Precision);
 const char* to_string(IntegratorKind);
 const char* to_string(DragKind);
 const char* to_string(GasKind);
+const char* to_string(Coupling);
+const char* to_string(BounceBack);
+const char* to_string(GasInterpolation);
+const char* to_string(SdfKind);
 const char* to_string(RegionKind);
 const char* to_string(CheckpointWhen);
 const char* to_string(NormalLaw);

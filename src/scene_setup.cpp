@@ -1,6 +1,8 @@
 // scene_setup.cpp: Scene -> kernel parameter structs, and the checks that need the geometry.
 #include "scene_setup.hpp"
 
+#include "lattice_gas.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -164,6 +166,54 @@ void check_memory(const Scene& s) {
                      std::to_string(std::uint64_t(0.8 * double(avail)) / (need / std::uint64_t(s.count))) +
                      " particles); lower particles.count or use run.precision = \"float\"");
   }
+}
+
+SceneLatticeSetup scene_lattice_setup(const Scene& s) {
+  const LatticeSpec& L = s.lattice;
+  const std::string where = s.source + ": [lattice] (cells_across = " + std::to_string(L.cells_across) +
+                            ", mach_limit = " + fmt(L.mach_limit) + ", smagorinsky = " +
+                            fmt(L.smagorinsky) + "): ";
+  SceneLatticeSetup out;
+  LatticeUnitsInput in;
+  in.cells_across = int(L.cells_across);
+  in.length_across = s.geometry.vessel_diameter;
+  in.rho = s.gas_density;
+  in.mu = s.gas_viscosity;
+  in.u_max = std::max(s.nozzle_velocity, std::abs(s.annulus_velocity));
+  in.u_lb_max = L.mach_limit;
+  in.smagorinsky = L.smagorinsky;
+  in.ref_length = s.geometry.nozzle_diameter;
+  if (!(in.u_max > 0.0))
+    throw SceneError(where + "gas.nozzle_velocity and gas.annulus_velocity are both 0: the lattice gas needs an inlet");
+  // The lattice step divides the particle step, so transient coupling advances whole lattice steps.
+  const double dx = s.geometry.vessel_diameter / double(L.cells_across);
+  const double dt_mach = L.mach_limit * dx / in.u_max;
+  out.substeps = int(std::ceil(s.dt / dt_mach - 1e-9));
+  in.dt = s.dt / out.substeps;
+  try {
+    out.units = make_lattice_units(in);
+  } catch (const LatticeSetupError& e) {
+    throw SceneError(where + e.what());
+  }
+  out.box = LatticeBox::around(s.geometry, out.units.dx);
+  out.inlet.nozzle_radius = 0.5 * s.geometry.nozzle_diameter;
+  out.inlet.nozzle_velocity = s.nozzle_velocity;
+  out.inlet.fluidizing_velocity = s.annulus_velocity;
+  const double cells = double(out.box.n[0]) * out.box.n[1] * out.box.n[2];
+  const double per_cell = (s.precision == Precision::float32 ? LatticeSolver<float>::bytes_per_cell() + 12.0
+                                                             : LatticeSolver<double>::bytes_per_cell() + 24.0) +
+                          (L.coupling == Coupling::two_way ? 24.0 : 0.0);
+  const std::uint64_t avail = available_memory_bytes();
+  if (avail > 0 && cells * per_cell + double(particle_bytes(s)) > 0.8 * double(avail))
+    throw ResourceError(where + "the lattice (" + std::to_string(out.box.n[0]) + "x" + std::to_string(out.box.n[1]) + "x" +
+                        std::to_string(out.box.n[2]) + " cells, " + gib(cells * per_cell) +
+                        ") and the particles do not fit in 80 % of the " + gib(double(avail)) +
+                        " available: lower lattice.cells_across");
+  return out;
+}
+
+void check_lattice(const Scene& s) {
+  if (s.gas == GasKind::lattice) scene_lattice_setup(s);
 }
 
 }  // namespace spoutflow

@@ -86,4 +86,8 @@ std::uint64_t particle_bytes(const Scene& s);
 std::uint64_t available_memory_bytes();
 void check_memory(const Scene& s);
 
+// For gas.model = "lattice": throws SceneError naming the [lattice] keys for an unstable setup,
+// ResourceError when the lattice does not fit in memory (scene_lattice_setup, lattice_gas.hpp).
+void check_lattice(const Scene& s);
+
 }  // namespace spoutflow

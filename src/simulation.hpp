@@ -68,6 +68,21 @@ struct ProfileResult {
   std::vector<std::int64_t> conc_count;       // conc_r_bins x conc_z_bins, particle-samples (r-major)
 };
 
+// What the summary reports about the gas (SI; lattice numbers only when a lattice ran).
+struct GasReport {
+  bool lattice = false;
+  std::string coupling;
+  int nx = 0, ny = 0, nz = 0;
+  std::int64_t fluid_cells = 0;
+  double dx = 0, dt = 0, tau = 0, nu_lb = 0, mach = 0, reynolds = 0;
+  int substeps = 0;
+  std::int64_t spinup_steps = 0, average_steps = 0;
+  bool converged = false;
+  double residual = 0, spinup_seconds = 0, mlups = 0;
+  std::string field_from;            // the file a reused field came from
+  std::array<double, 4> zone_uz{};   // m/s, gas u_z averaged over the zone's volume
+};
+
 struct RunResult {
   std::string scene, version, backend;
   int threads = 1;
@@ -90,6 +105,7 @@ struct RunResult {
   std::int64_t restart_step = 0;        // step the run continued from (0: started fresh)
   std::int64_t snapshots = 0;           // particle snapshots written by this run
   std::string checkpoint;               // checkpoint written at the end ("" if none)
+  GasReport gas_report;                 // the lattice's numbers, and gas u_z per zone
 };
 
 struct RunOptions {

@@ -83,9 +83,21 @@ std::string summary_json(const RunResult& r) {
       << ", \"fraction\": " << num(zr.fraction) << ", \"mean_vz_m_per_s\": " << num(zr.mean_vz)
       << ", \"median_vz_m_per_s\": " << num(zr.median_vz) << ", \"std_vz_m_per_s\": " << num(zr.std_vz)
       << ", \"impacts\": " << zr.impacts << ", \"mean_e_n\": " << num(zr.mean_e_n) << ", \"mean_e_t\": " << num(zr.mean_e_t)
-      << "}" << (z + 1 < num_zones ? "," : "") << "\n";
+      << ", \"gas_mean_uz_m_per_s\": " << num(r.gas_report.zone_uz[z]) << "}" << (z + 1 < num_zones ? "," : "") << "\n";
   }
-  o << "  },\n  \"impact_histograms\": {\"angle_bin_deg\": " << num(istat::angle_bin_deg)
+  o << "  },\n";
+  const GasReport& g = r.gas_report;
+  if (g.lattice) {
+    o << "  \"lattice\": {\"coupling\": " << quoted(g.coupling) << ", \"cells\": [" << g.nx << ", " << g.ny << ", " << g.nz
+      << "], \"fluid_cells\": " << g.fluid_cells << ", \"dx_m\": " << num(g.dx) << ", \"dt_s\": " << num(g.dt)
+      << ", \"substeps_per_particle_step\": " << g.substeps << ", \"tau\": " << num(g.tau) << ", \"nu_lattice\": "
+      << num(g.nu_lb) << ", \"mach\": " << num(g.mach) << ", \"nozzle_reynolds\": " << num(g.reynolds)
+      << ", \"spinup_steps\": " << g.spinup_steps << ", \"average_steps\": " << g.average_steps
+      << ", \"converged\": " << (g.converged ? "true" : "false") << ", \"residual\": " << num(g.residual)
+      << ", \"spinup_wall_s\": " << num(g.spinup_seconds) << ", \"spinup_mlups\": " << num(g.mlups)
+      << ", \"field_file\": " << quoted(g.field_from) << "},\n";
+  }
+  o << "  \"impact_histograms\": {\"angle_bin_deg\": " << num(istat::angle_bin_deg)
     << ", \"speed_bin_m_per_s\": " << num(istat::speed_bin) << ", \"last_speed_bin_open\": true},\n";
   const CirculationResult& c = r.circulation;
   auto dist = [](const TimeDistribution& d) {
@@ -149,11 +161,13 @@ std::string impacts_csv(const RunResult& r) {
 
 std::string zones_csv(const RunResult& r) {
   std::ostringstream o;
-  o << "zone,particle_samples,fraction,mean_vz_m_per_s,median_vz_m_per_s,std_vz_m_per_s,impacts,mean_e_n,mean_e_t\n";
+  o << "zone,particle_samples,fraction,mean_vz_m_per_s,median_vz_m_per_s,std_vz_m_per_s,impacts,mean_e_n,mean_e_t,"
+       "gas_mean_uz_m_per_s\n";
   for (int z = 0; z < num_zones; ++z) {
     const ZoneResult& zr = r.zones[z];
     o << zone_name(z) << "," << zr.samples << "," << num(zr.fraction) << "," << num(zr.mean_vz) << "," << num(zr.median_vz)
-      << "," << num(zr.std_vz) << "," << zr.impacts << "," << num(zr.mean_e_n) << "," << num(zr.mean_e_t) << "\n";
+      << "," << num(zr.std_vz) << "," << zr.impacts << "," << num(zr.mean_e_n) << "," << num(zr.mean_e_t) << ","
+      << num(r.gas_report.zone_uz[z]) << "\n";
   }
   return o.str();
 }
@@ -246,19 +260,34 @@ void print_summary(const RunResult& r, std::ostream& os) {
                 r.backend.c_str(), r.threads, r.particle_steps_per_second, r.wall_seconds,
                 (unsigned long long)r.bytes_per_particle, r.rotation ? "   (spin tracked)" : "");
   os << line;
-  std::snprintf(line, sizeof line, "vertical particle velocity (after %.3g s warm-up, %lld samples)\n", r.warmup,
-                (long long)r.samples);
+  const GasReport& g = r.gas_report;
+  if (g.lattice) {
+    std::snprintf(line, sizeof line,
+                  "gas: lattice %dx%dx%d (dx %.3g m, dt %.3g s, %d per particle step), %s, tau %.6f, Mach %.3g, "
+                  "nozzle Re %.3g\n     spin-up %lld steps%s in %.1f s (%.3g MLUPS)%s%s\n\n",
+                  g.nx, g.ny, g.nz, g.dx, g.dt, g.substeps, g.coupling.c_str(), g.tau, g.mach, g.reynolds,
+                  (long long)g.spinup_steps, g.converged ? " (steady)" : "", g.spinup_seconds, g.mlups,
+                  g.average_steps > 0 ? ", then averaged" : "",
+                  g.field_from.empty() ? "" : (", field from " + g.field_from).c_str());
+    os << line;
+  } else {
+    os << "gas: " << r.gas << " field\n\n";
+  }
+  std::snprintf(line, sizeof line, "vertical particle velocity (after %.3g s warm-up, %lld samples), and the gas's\n",
+                r.warmup, (long long)r.samples);
   os << line;
-  std::snprintf(line, sizeof line, "  %-12s %8s %10s %10s %9s %10s %7s %7s\n", "zone", "share", "mean v_z", "median", "std",
-                "impacts", "e_n", "e_t");
+  std::snprintf(line, sizeof line, "  %-12s %8s %10s %10s %9s %10s %7s %7s %10s\n", "zone", "share", "mean v_z", "median",
+                "std", "impacts", "e_n", "e_t", "gas u_z");
   os << line;
   for (int z = 0; z < num_zones; ++z) {
     const ZoneResult& zr = r.zones[z];
-    std::snprintf(line, sizeof line, "  %-12s %7.1f%% %+10.4f %+10.4f %9.4f %10lld %7.3f %7.3f\n", zone_name(z),
-                  100.0 * zr.fraction, zr.mean_vz, zr.median_vz, zr.std_vz, (long long)zr.impacts, zr.mean_e_n, zr.mean_e_t);
+    std::snprintf(line, sizeof line, "  %-12s %7.1f%% %+10.4f %+10.4f %9.4f %10lld %7.3f %7.3f %+10.4f\n", zone_name(z),
+                  100.0 * zr.fraction, zr.mean_vz, zr.median_vz, zr.std_vz, (long long)zr.impacts, zr.mean_e_n, zr.mean_e_t,
+                  g.zone_uz[z]);
     os << line;
   }
-  os << "  (velocities in m/s; e_n, e_t: mean coefficients applied at the impacts in the zone)\n\nwall impacts\n";
+  os << "  (velocities in m/s; gas u_z: mean over the zone's gas volume; e_n, e_t: mean coefficients applied at the\n"
+        "   impacts in the zone)\n\nwall impacts\n";
   std::snprintf(line, sizeof line, "  %-12s %-17s %11s %10s %10s %9s %7s %7s\n", "wall", "model", "impacts", "per p per s",
                 "|v_n| m/s", "angle deg", "e_n", "e_t");
   os << line;

@@ -4,7 +4,7 @@ include(Catch)
 
 add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp test_impact_models.cpp
                test_wall_models_push.cpp test_io.cpp test_restart.cpp test_sdf_grid.cpp test_statistics.cpp
-               test_lattice.cpp)
+               test_lattice.cpp test_lattice_run.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if("CUDA" IN_LIST Kokkos_DEVICES)
@@ -24,7 +24,7 @@ add_test(NAME cli.missing_scene COMMAND ${_cli} run ${PROJECT_SOURCE_DIR}/scenes
 set_tests_properties(cli.missing_scene PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.bad_particles COMMAND ${_cli} run ${PROJECT_SOURCE_DIR}/scenes/wurster.toml --particles 0)
 set_tests_properties(cli.bad_particles PROPERTIES WILL_FAIL TRUE)
-add_test(NAME cli.small_run COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${PROJECT_SOURCE_DIR}/scenes/wurster.toml
+add_test(NAME cli.small_run COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-small -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_small_run.cmake)
 set_tests_properties(cli.small_run PROPERTIES FIXTURES_SETUP small_run_output)
 
@@ -41,7 +41,7 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py ${PROJECT_SOURCE_DIR}/tools/plot_run.py
                    ${CMAKE_CURRENT_BINARY_DIR}/cli-small/t2 ${CMAKE_CURRENT_BINARY_DIR}/plot-small)
   set_tests_properties(plot.small_run PROPERTIES FIXTURES_REQUIRED small_run_output SKIP_RETURN_CODE 77)
-  add_test(NAME cli.restart COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${PROJECT_SOURCE_DIR}/scenes/wurster.toml
+  add_test(NAME cli.restart COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-restart -DPYTHON=${Python3_EXECUTABLE}
            -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf.py -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.cmake)
 else()

@@ -16,8 +16,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Scene small_flagship(const std::string& preset, const std::string& out) {
-  Scene s = load_scene(std::string(SPOUTFLOW_SOURCE_DIR) + "/scenes/wurster.toml");
+// The flagship with the analytic gas, or (lattice) a coarse lattice gas advanced with the particles.
+Scene small_flagship(const std::string& preset, const std::string& out, bool lattice = false) {
+  Scene s = load_scene(std::string(SPOUTFLOW_SOURCE_DIR) +
+                       (lattice ? "/tests/scenes/wurster_small.toml" : "/scenes/wurster_analytic.toml"));
+  if (lattice) {
+    s.lattice.coupling = Coupling::transient;
+    s.lattice.cells_across = 12;   // the restart of the lattice state is tested, not the flow
+  }
   s.count = 1500;
   s.steps = 400;
   s.warmup = 0.05;
@@ -69,22 +75,25 @@ void require_same_state(const std::string& a, const std::string& b) {
 
 TEST_CASE("A run split at a checkpoint equals the run in one piece, bit for bit", "[restart]") {
   const std::string preset = GENERATE(std::string("fixed"), std::string("sommerfeld-huber"));
-  INFO("wall model " << preset);
-  const fs::path root = fs::temp_directory_path() / ("spoutflow-test-restart-" + preset);
+  const bool lattice = GENERATE(false, true);
+  INFO("wall model " << preset << (lattice ? ", transient lattice gas" : ", analytic gas"));
+  const fs::path root =
+      fs::temp_directory_path() / ("spoutflow-test-restart-" + preset + (lattice ? "-lattice" : "-analytic"));
   fs::remove_all(root);
   const std::string whole = (root / "whole").string(), split = (root / "split").string();
 
-  const RunResult one = run(small_flagship(preset, whole));
-  Scene first = small_flagship(preset, split);
+  const RunResult one = run(small_flagship(preset, whole, lattice));
+  Scene first = small_flagship(preset, split, lattice);
   first.steps = 200;
   const RunResult half = run(first);
   REQUIRE(half.steps == 200);
-  const RunResult two = run(small_flagship(preset, split), split + "/checkpoint.h5");
+  const RunResult two = run(small_flagship(preset, split, lattice), split + "/checkpoint.h5");
   CHECK(two.restart_step == 200);
 
   require_same_state(whole + "/checkpoint.h5", split + "/checkpoint.h5");
   CHECK(one.impacts == two.impacts);
   CHECK(one.impacts > 100);
+  CHECK(one.gas_report.zone_uz == two.gas_report.zone_uz);
   CHECK(one.samples == two.samples);
   for (int z = 0; z < 4; ++z) {
     CHECK(one.zones[z].samples == two.zones[z].samples);

@@ -1,0 +1,176 @@
+// lattice_gas.hpp: the lattice gas of a scene (gas.model = "lattice", [lattice]): units, geometry
+// and solver from the scene, the spin-up to a statistically steady field, the sampler particles
+// read (refreshed after each lattice advance in transient and two-way coupling), the saved field
+// (gas_field.h5, reusable), and the two-way drag deposit.
+#pragma once
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "gas_lattice.hpp"
+#include "lattice_coupling.hpp"
+#include "lattice_geometry.hpp"
+#include "lattice_solver.hpp"
+#include "lattice_units.hpp"
+#include "particle_store.hpp"
+#include "scene.hpp"
+#include "simulation.hpp"
+#include "snapshot.hpp"
+
+namespace spoutflow {
+
+// The scene's lattice units (lattice dt divides the particle dt: `substeps` lattice steps per
+// particle step), box and inlets. Throws SceneError naming the [lattice] keys and the remedy.
+struct SceneLatticeSetup {
+  LatticeUnits units;
+  int substeps = 1;
+  LatticeBox box;
+  LatticeInlet inlet;
+};
+SceneLatticeSetup scene_lattice_setup(const Scene& s);
+
+template <class Real, class Interp, class Exec = Kokkos::DefaultExecutionSpace>
+struct SceneLattice {
+  using Mem = typename Exec::memory_space;
+  SceneLatticeSetup setup;
+  std::optional<LatticeSolver<Real, Exec>> solver;   // empty when the field was read from a file
+  GasLattice<Real, Interp, Mem> gas;                 // what the particles read, m/s
+  Kokkos::View<std::uint8_t*, Mem> flags;
+  LatticeDims dims;
+  double origin[3] = {0, 0, 0};
+  std::optional<LatticeForceDeposit<Real, Mem>> deposit;   // two-way coupling
+  GasReport report;
+
+  // Copies the solver's current (or averaged) velocity into the sampler, in m/s.
+  void refresh(bool averaged) {
+    const auto vel = gas.vel;
+    const auto fl = flags;
+    const auto u = averaged ? solver->u_avg : solver->u;
+    const Real scale = Real(setup.units.velocity_to_physical());
+    Kokkos::parallel_for(
+        "spoutflow::lattice::refresh_sampler", Kokkos::RangePolicy<Exec>(solver->exec(), 0, int(dims.ncell())),
+        KOKKOS_LAMBDA(const int c) {
+          const bool fluid = fl(c) != lattice_solid;
+          for (int d = 0; d < 3; ++d) vel(c, d) = fluid ? u(c, d) * scale : Real(0);
+        });
+    Kokkos::fence();
+  }
+
+  // The sampler's field as an HDF5 gas frame (x fastest, like the lattice's own index).
+  GasFrame frame(std::int64_t step, double time) const {
+    GasFrame f;
+    f.step = step;
+    f.time = time;
+    f.nx = dims.nx;
+    f.ny = dims.ny;
+    f.nz = dims.nz;
+    f.dx = setup.units.dx;
+    f.origin = {origin[0], origin[1], origin[2]};
+    const auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), gas.vel);
+    const auto fl = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), flags);
+    const std::size_t n = std::size_t(dims.ncell());
+    f.ux.resize(n);
+    f.uy.resize(n);
+    f.uz.resize(n);
+    f.solid.resize(n);
+    for (std::size_t c = 0; c < n; ++c) {
+      f.ux[c] = double(v(c, 0));
+      f.uy[c] = double(v(c, 1));
+      f.uz[c] = double(v(c, 2));
+      f.solid[c] = fl(c) == lattice_solid ? 1 : 0;
+    }
+    return f;
+  }
+};
+
+// Builds the lattice of a scene and its sampler (zero velocity until spin_up() or a field file).
+template <class Real, class Interp, class Exec = Kokkos::DefaultExecutionSpace>
+SceneLattice<Real, Interp, Exec> make_scene_lattice(const Scene& s) {
+  using Mem = typename Exec::memory_space;
+  SceneLattice<Real, Interp, Exec> L;
+  L.setup = scene_lattice_setup(s);
+  const SpoutBed<double> bed(s.geometry);
+  const LatticeGeometry<Real, Mem> geom =
+      build_lattice_geometry<Real, Mem>(bed, L.setup.box, L.setup.inlet, L.setup.units.velocity_to_lattice());
+  L.flags = geom.flags;
+  L.dims = geom.dims;
+  for (int a = 0; a < 3; ++a) L.origin[a] = geom.origin[a];
+  LatticeOptions opt;
+  opt.interpolated_bounce_back = s.lattice.bounce_back == BounceBack::interpolated;
+  L.solver.emplace(geom, L.setup.units, opt);
+  L.gas = make_gas_lattice<Interp>(L.solver->exec(), geom.dims, geom.origin, geom.dx, geom.flags, L.solver->u,
+                                   L.setup.units.velocity_to_physical());
+  if (s.lattice.coupling == Coupling::two_way) {
+    L.deposit.emplace(make_force_deposit<Real>(geom.dims, geom.origin, geom.dx, geom.flags,
+                                               L.setup.units.point_force_to_lattice()));
+    L.solver->set_forcing(true);
+  }
+  GasReport& r = L.report;
+  r.lattice = true;
+  r.coupling = to_string(s.lattice.coupling);
+  r.nx = geom.dims.nx;
+  r.ny = geom.dims.ny;
+  r.nz = geom.dims.nz;
+  r.fluid_cells = geom.n_fluid;
+  r.dx = L.setup.units.dx;
+  r.dt = L.setup.units.dt;
+  r.tau = L.setup.units.tau;
+  r.nu_lb = L.setup.units.nu_lb;
+  r.mach = L.setup.units.mach;
+  r.reynolds = L.setup.units.reynolds;
+  r.substeps = L.setup.substeps;
+  return L;
+}
+
+// Spin-up: run to the steady tolerance or spinup_time, then (frozen) average over average_time.
+// Throws SceneError when the field fails its check (non-finite, Mach, density) on the way.
+template <class Real, class Interp, class Exec>
+void spin_up(SceneLattice<Real, Interp, Exec>& L, const Scene& s) {
+  const double dt = L.setup.units.dt;
+  const long long spin = std::llround(s.lattice.spinup_time / dt);
+  const bool frozen = s.lattice.coupling == Coupling::frozen;
+  const long long avg = frozen ? std::llround(s.lattice.average_time / dt) : 0;
+  Kokkos::Timer timer;
+  try {
+    if (spin > 0) {
+      const LatticeSteadyResult st = L.solver->run_to_steady(100, s.lattice.steady_tolerance, spin);
+      L.report.spinup_steps = st.steps;
+      L.report.converged = st.converged;
+      L.report.residual = st.residual;
+    }
+    if (avg > 0) L.solver->average(avg, 5);
+    L.report.average_steps = avg;
+  } catch (const std::exception& e) {
+    throw SceneError(s.source + ": [lattice] the gas field failed during spin-up: " + e.what() +
+                     " (lower lattice.mach_limit, raise lattice.smagorinsky or refine lattice.cells_across)");
+  }
+  L.report.spinup_seconds = timer.seconds();
+  const double updates = double(L.report.spinup_steps + avg) * double(L.dims.ncell());
+  L.report.mlups = L.report.spinup_seconds > 0 ? updates / L.report.spinup_seconds * 1e-6 : 0.0;
+  L.refresh(avg > 0);
+}
+
+// A frozen field read from gas_field.h5 instead of solved; refused when it is not this lattice.
+template <class Real, class Interp, class Exec>
+void load_field(SceneLattice<Real, Interp, Exec>& L, const Scene& s) {
+  const GasFrame f = read_gas_frame(s.lattice.field_file);
+  const bool same = f.nx == L.dims.nx && f.ny == L.dims.ny && f.nz == L.dims.nz &&
+                    std::abs(f.dx - L.setup.units.dx) <= 1e-12 * L.setup.units.dx;
+  if (!same)
+    throw SceneError(s.source + ": lattice.field_file = \"" + s.lattice.field_file + "\": a " + std::to_string(f.nx) +
+                     "x" + std::to_string(f.ny) + "x" + std::to_string(f.nz) + " field with dx = " + std::to_string(f.dx) +
+                     " m, but this scene's lattice is " + std::to_string(L.dims.nx) + "x" + std::to_string(L.dims.ny) +
+                     "x" + std::to_string(L.dims.nz) + " with dx = " + std::to_string(L.setup.units.dx) +
+                     " m: use the scene that wrote it (lattice.cells_across, geometry) or remove field_file");
+  auto h = Kokkos::create_mirror_view(L.gas.vel);
+  for (std::size_t c = 0; c < f.ux.size(); ++c) {
+    h(c, 0) = Real(f.ux[c]);
+    h(c, 1) = Real(f.uy[c]);
+    h(c, 2) = Real(f.uz[c]);
+  }
+  Kokkos::deep_copy(L.gas.vel, h);
+  L.report.field_from = s.lattice.field_file;
+}
+
+}  // namespace spoutflow

@@ -1,0 +1,362 @@
+// simulation_run.hpp: the time loop of a run, instantiated once per physics combination the scene
+// can pick (precision x drag law x integrator x wall type x SDF x gas); the choice is made here,
+// once per run, and nowhere in a kernel. Included by one translation unit per precision.
+#pragma once
+#include "simulation.hpp"
+
+#include <cmath>
+#include <optional>
+
+#include <type_traits>
+
+#include "checkpoint.hpp"
+#include "lattice_gas.hpp"
+#include "sdf_grid.hpp"
+#include "summary.hpp"
+#include "two_way_coupling.hpp"
+#include "impact_statistics.hpp"
+#include "progress.hpp"
+#include "run_statistics.hpp"
+#include "statistics_results.hpp"
+#include "scene_setup.hpp"
+#include "snapshot.hpp"
+#include "wall_clearance.hpp"
+#include "zone_statistics.hpp"
+
+#ifndef SPOUTFLOW_VERSION
+#define SPOUTFLOW_VERSION "unknown"
+#endif
+
+namespace spoutflow {
+
+namespace run_detail {
+
+using Exec = Kokkos::DefaultExecutionSpace;
+using Mem = Exec::memory_space;
+
+inline double fixed_mean(std::int64_t sum, std::int64_t n) { return n > 0 ? double(sum) * istat::unit / double(n) : 0.0; }
+
+// No lattice: the analytic (or quiescent) gas field.
+struct NoLattice {};
+
+// The whole state of a run, for checkpoints: saving and restoring both pass through here. The
+// particle RNG is counter-based (seed, id, step), so the step is its whole state.
+template <class Archive, class Real, class Mem, class Lattice>
+void visit_state(Archive& ar, const ParticleStore<Real, Mem>& p, const RunStatistics<Mem>& st, std::int64_t& step,
+                 double& wall_seconds, Lattice* lat) {
+  ar.io_scalar("step", step);
+  ar.io_scalar("wall_seconds", wall_seconds);
+  ar.io("particles/x", p.x);
+  ar.io("particles/y", p.y);
+  ar.io("particles/z", p.z);
+  ar.io("particles/vx", p.vx);
+  ar.io("particles/vy", p.vy);
+  ar.io("particles/vz", p.vz);
+  ar.io("particles/d", p.d);
+  ar.io("particles/wx", p.wx);
+  ar.io("particles/wy", p.wy);
+  ar.io("particles/wz", p.wz);
+  ar.io("particles/id", p.id);
+  ar.io("particles/impacts", p.impacts);
+  ar.io("particles/status", p.status);
+  ar.io("particles/last_wall", p.last_wall);
+  ar.io("particles/clearance", p.clearance);
+  st.for_each_view([&ar](const auto& v) { ar.io("statistics/" + v.label(), v); });
+  if constexpr (!std::is_same_v<Lattice, NoLattice>) {
+    if (lat->solver) {   // a solved lattice (a field read from a file is re-read at restart)
+      auto& sol = *lat->solver;
+      ar.io("lattice/f", sol.f);
+      ar.io("lattice/rho", sol.rho);
+      ar.io("lattice/u", sol.u);
+      ar.io("lattice/u_avg", sol.u_avg);
+      std::int64_t steps = sol.steps();
+      ar.io_scalar("lattice/steps", steps);
+      sol.set_steps(steps);
+      ar.io("lattice/sampler", lat->gas.vel);
+    }
+  }
+}
+
+template <class Real>
+const SpoutBed<Real>& analytic_of(const SpoutBed<Real>& b) { return b; }
+template <class Real>
+const SpoutBed<Real>& analytic_of(const BakedBed<Real>& b) { return b.analytic; }
+
+// Gas u_z averaged over each zone's gas volume, from the field the particles read, on the
+// lattice's cells or (analytic gas) on a grid of the same spacing.
+template <class GasHost>
+std::array<double, 4> zone_gas_uz(const Scene& s, double h, const GasHost& u_at) {
+  const SpoutBed<double> bed(s.geometry);
+  const double R = 0.5 * s.geometry.vessel_diameter;
+  double sum[num_zones] = {}, n[num_zones] = {};
+  for (double z = 0.5 * h; z < s.geometry.vessel_height; z += h)
+    for (double y = -R + 0.5 * h; y < R; y += h)
+      for (double x = -R + 0.5 * h; x < R; x += h) {
+        const Vec3<double> p{x, y, z};
+        if (bed.phi(p) <= 0.0) continue;
+        const int zn = bed.zone(p);
+        sum[zn] += u_at(p);
+        n[zn] += 1;
+      }
+  std::array<double, 4> out{};
+  for (int k = 0; k < num_zones; ++k) out[k] = n[k] > 0 ? sum[k] / n[k] : 0.0;
+  return out;
+}
+
+template <class Real, class Drag, class Integrator, class Walls, class Bed, class Lattice>
+RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, bool rotation, const Bed& bed,
+                   Lattice* lat) {
+  constexpr bool has_lattice = !std::is_same_v<Lattice, NoLattice>;
+  compat::ScopedRegion region("spoutflow::run");
+  const Exec exec;
+  const SpoutBed<Real>& zones = analytic_of(bed);   // zones and statistics use the exact geometry
+  const SpoutGas<Real> analytic_gas(gas_params(s));
+  PushParams<Real> prm = push_params<Real>(s);
+
+  ParticleStore<Real> p(std::size_t(s.count), rotation);
+  // Every accumulator of the run, in one struct (kernels/run_statistics.hpp; a checkpoint saves it whole).
+  const RunStatistics<Mem> st(statistics_layout(s), p.size(), tally::size);
+  const std::int64_t nsteps = s.total_steps();
+  const std::string state_text = scene_state_text(s);
+  std::int64_t done = 0;            // last step done
+  double earlier_seconds = 0.0;     // wall-clock of the earlier parts of a restarted run (information only)
+  if (!opts.restart_from.empty()) {
+    CheckpointReader in(opts.restart_from, state_text, SPOUTFLOW_VERSION);
+    visit_state(in, p, st, done, earlier_seconds, lat);
+    if (done >= nsteps)
+      throw SceneError(s.source + ": the checkpoint " + opts.restart_from + " is at step " + std::to_string(done) +
+                       " (t = " + std::to_string(double(done) * s.dt) + " s) and the run ends at step " +
+                       std::to_string(nsteps) + ": give a longer --time or --steps to continue it");
+  } else {
+    const std::int64_t unplaced = inject_particles(exec, p, bed, injection_region(s), s.seed);
+    if (unplaced > 0) {
+      throw SceneError(s.source + ": injection.region = \"" + to_string(s.region) + "\": " + std::to_string(unplaced) +
+                       " of " + std::to_string(s.count) + " particles found no free spot in " +
+                       std::to_string(injection_attempts) + " tries; the region is almost all wall: enlarge it");
+    }
+    init_tracking(exec, p, zones, st);
+    if constexpr (has_lattice) {
+      if (!s.lattice.field_file.empty()) load_field(*lat, s);
+      else spin_up(*lat, s);
+      if (opts.write_outputs) {   // the field the particles start in, reusable as lattice.field_file
+        const GasFrame f = lat->frame(0, 0.0);
+        write_gas_frame(s.output_dir + "/gas_field.h5", f);
+        write_file_atomic(s.output_dir + "/gas_field.xdmf", gas_xdmf({{0, 0.0, f.ux.size(), "gas_field.h5"}}, f));
+      }
+    }
+  }
+
+  const std::int64_t warm_steps = std::int64_t(std::ceil(s.warmup / s.dt - 1e-9));
+  const std::int64_t every = std::max<std::int64_t>(1, std::llround(s.sample_interval / s.dt));
+  // Output cadences count from step 0, so a restarted run writes where the whole run would.
+  auto cadence = [&s](double interval) { return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / s.dt)) : 0; };
+  const std::int64_t snap_every = opts.write_outputs ? cadence(s.snapshot_interval) : 0;
+  const std::int64_t ckpt_every = opts.write_outputs ? cadence(s.checkpoint_interval) : 0;
+  const SpoutBed<double> bed_host(s.geometry);
+  std::optional<SnapshotSeries> snapshots;
+  if (snap_every > 0) snapshots.emplace(s.output_dir, done);
+  const std::string checkpoint_path = s.output_dir + "/checkpoint.h5";
+  double total_seconds = earlier_seconds;
+  auto write_checkpoint = [&](std::int64_t step) {
+    Kokkos::fence();
+    CheckpointWriter out(checkpoint_path, state_text, SPOUTFLOW_VERSION);
+    visit_state(out, p, st, step, total_seconds, lat);
+    out.commit();
+  };
+
+  RunResult res;
+  res.restart_step = done;
+  const std::int64_t first = done + 1;
+  Progress progress(opts.quiet, opts.progress_every, double(nsteps) * s.dt, s.count, double(done) * s.dt);
+  Kokkos::fence();
+  Kokkos::Timer timer;
+  double stats_seconds = 0.0;
+  for (std::int64_t step = first; step <= nsteps; ++step) {
+    prm.step = std::uint64_t(step);
+    const bool measuring = step > warm_steps;
+    // The circulation tracker runs inside the push, on each particle's new position.
+    PushTally t;
+    if constexpr (has_lattice) {
+      if (lat->deposit) {   // two-way: the particles' drag goes into the lattice for this step
+        deposit_drag(exec, p, lat->gas, Drag{}, prm, *lat->deposit);
+        finish_force_deposit(exec, *lat->deposit, lat->solver->force);
+      }
+      t = push_particles(exec, p, bed, lat->gas, Drag{}, Integrator{}, walls, prm, st.impacts,
+                         circulation_tracker(st, zones, step, measuring));
+      if (s.lattice.coupling != Coupling::frozen) {   // the gas advances with the particles
+        lat->solver->step(lat->setup.substeps);
+        lat->refresh(false);
+      }
+    } else {
+      t = push_particles(exec, p, bed, analytic_gas, Drag{}, Integrator{}, walls, prm, st.impacts,
+                         circulation_tracker(st, zones, step, measuring));
+    }
+    for (int k = 0; k < tally::size; ++k) st.push_tally(k) += t.v[k];
+    const double t0 = timer.seconds();
+    if (measuring && (step - warm_steps) % every == 0) {
+      st.add_zone_sample(sample_zones(exec, p, zones, st.vz_hist));
+      sample_profiles(exec, p, zones, st);
+      Kokkos::fence();
+      st.samples(0) += 1;
+    }
+    stats_seconds += timer.seconds() - t0;
+    if (snap_every > 0 && (step % snap_every == 0 || step == nsteps)) {
+      ParticleFrame f = particle_frame(p, bed_host, step, double(step) * s.dt);
+      if (s.snapshot_particles > 0) keep_lowest_ids(f, std::size_t(s.snapshot_particles));
+      snapshots->add(f);
+      res.snapshots += 1;
+    }
+    if (ckpt_every > 0 && step % ckpt_every == 0 && step < nsteps) {
+      total_seconds = earlier_seconds + timer.seconds();
+      write_checkpoint(step);
+    }
+    progress.update(timer.seconds(), double(step) * s.dt, step - first + 1, step == nsteps);
+  }
+  Kokkos::fence();
+  res.wall_seconds = timer.seconds();
+  total_seconds = earlier_seconds + res.wall_seconds;
+  if (opts.write_outputs && (s.checkpoint == CheckpointWhen::end || ckpt_every > 0)) {
+    write_checkpoint(nsteps);
+    res.checkpoint = checkpoint_path;
+  }
+  const std::int64_t steps_here = nsteps - first + 1;
+
+  res.scene = s.source;
+  res.version = SPOUTFLOW_VERSION;
+  res.backend = Exec::name();
+  res.threads = compat::concurrency();
+  res.seed = s.seed;
+  res.precision = to_string(s.precision);
+  res.integrator = Integrator::name;
+  res.drag = Drag::name;
+  res.gas = to_string(s.gas);
+  res.walls = Walls::can_spin ? "models" : "fixed";
+  res.rotation = rotation;
+  res.particles = s.count;
+  res.steps = nsteps;
+  res.dt = s.dt;
+  res.simulated_time = double(nsteps) * s.dt;
+  res.particle_steps_per_second = res.wall_seconds > 0 ? double(steps_here) * double(s.count) / res.wall_seconds : 0.0;
+  res.bytes_per_particle = ParticleStore<Real>::bytes_per_particle(rotation);
+  res.warmup = double(warm_steps) * s.dt;
+  res.samples = st.samples(0);
+  res.stats_seconds = stats_seconds;
+  res.bytes_per_particle += RunStatistics<Mem>::bytes_per_particle(st.layout.tracking);
+  const double measured = double(nsteps - warm_steps) * s.dt;
+  collect_statistics(st, s.diameter, s.density, measured, res);
+
+  const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.vz_hist);
+  const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.impacts.data);
+  __int128 total_active_samples = 0;
+  for (int k = 0; k < num_zones; ++k) total_active_samples += st.get_moment(zstat::count + k);
+  for (int k = 0; k < num_zones; ++k) {
+    ZoneResult& z = res.zones[k];
+    const __int128 zcount = st.get_moment(zstat::count + k);
+    z.samples = std::int64_t(zcount);
+    if (z.samples > 0) {
+      const double n = double(zcount);
+      z.mean_vz = double(st.get_moment(zstat::vz_sum + k)) * zstat::vz_unit / n;
+      const double m2 = double(st.get_moment(zstat::vz2_sum + k)) * zstat::vz2_unit / n;
+      z.std_vz = std::sqrt(std::max(0.0, m2 - z.mean_vz * z.mean_vz));
+      z.median_vz = histogram_median(&hist(k, 0), zstat::vz_bins, -zstat::vz_range - zstat::vz_bin, zstat::vz_bin);
+    }
+    z.fraction = total_active_samples > 0 ? double(zcount) / double(total_active_samples) : 0.0;
+    for (int b = 0; b < zstat::vz_bins; ++b) res.vz_hist.push_back(hist(k, b));
+    const int row = num_walls + k;
+    z.impacts = imp(row, istat::count);
+    z.mean_e_n = fixed_mean(imp(row, istat::en_sum), z.impacts);
+    z.mean_e_t = fixed_mean(imp(row, istat::et_sum), z.impacts);
+  }
+  for (int w = 0; w < num_walls; ++w) {
+    WallResult& wr = res.walls_by_id[w];
+    wr.model = s.walls[w].model;
+    wr.impacts = imp(w, istat::count);
+    wr.mean_impact_speed = fixed_mean(imp(w, istat::vn_sum), wr.impacts);
+    wr.mean_angle_deg = fixed_mean(imp(w, istat::theta_sum), wr.impacts) * 180.0 / M_PI;
+    wr.mean_e_n = fixed_mean(imp(w, istat::en_sum), wr.impacts);
+    wr.mean_e_t = fixed_mean(imp(w, istat::et_sum), wr.impacts);
+    wr.impact_rate = double(wr.impacts) / (double(s.count) * res.simulated_time);
+    for (int b = 0; b < istat::angle_bins; ++b) wr.angle_hist.push_back(imp(w, istat::angle_hist + b));
+    for (int b = 0; b < istat::speed_bins; ++b) wr.speed_hist.push_back(imp(w, istat::speed_hist + b));
+  }
+  res.impacts = st.push_tally(tally::impacts);
+  res.errors = st.push_tally(tally::errors);
+  res.truncated_steps = st.push_tally(tally::truncated);
+  res.resting_contacts = st.push_tally(tally::resting);
+  res.active = s.count - res.errors;
+  res.wall_violations = count_wall_violations(exec, p, bed);
+  if constexpr (has_lattice) {
+    res.gas_report = lat->report;
+    const GasFrame f = lat->frame(nsteps, res.simulated_time);
+    const double h = f.dx;
+    res.gas_report.zone_uz = zone_gas_uz(s, h, [&f, h](const Vec3<double>& x) {
+      const int i = int((x.x - f.origin[0]) / h), j = int((x.y - f.origin[1]) / h), k = int((x.z - f.origin[2]) / h);
+      return f.uz[std::size_t(i) + std::size_t(f.nx) * (std::size_t(j) + std::size_t(f.ny) * std::size_t(k))];
+    });
+  } else {
+    const SpoutGas<double> g(gas_params(s));
+    res.gas_report.zone_uz = zone_gas_uz(s, s.geometry.vessel_diameter / double(s.lattice.cells_across),
+                                         [&g](const Vec3<double>& x) { return g.velocity(x).z; });
+  }
+  return res;
+}
+
+// The gas and wall SDF a scene combines: the lattice gas and the baked SDF come with the
+// Schiller-Naumann drag only (Stokes and no drag are validation cases on the analytic field).
+template <class Real, class Drag, class Integrator, class Walls, class Bed>
+RunResult pick_gas(const Scene& s, const RunOptions& o, const Walls& walls, bool rot, const Bed& bed) {
+  if constexpr (std::is_same_v<Drag, DragSchillerNaumann>) {
+    if (s.gas == GasKind::lattice) {
+      if (s.lattice.interpolation == GasInterpolation::nearest) {
+        auto L = make_scene_lattice<Real, LatticeNearest>(s);
+        return run_with<Real, Drag, Integrator>(s, o, walls, rot, bed, &L);
+      }
+      auto L = make_scene_lattice<Real, LatticeTrilinear>(s);
+      return run_with<Real, Drag, Integrator>(s, o, walls, rot, bed, &L);
+    }
+  }
+  return run_with<Real, Drag, Integrator>(s, o, walls, rot, bed, static_cast<NoLattice*>(nullptr));
+}
+
+template <class Real, class Drag, class Integrator, class Walls>
+RunResult pick_bed(const Scene& s, const RunOptions& o, const Walls& walls, bool rot) {
+  if constexpr (std::is_same_v<Drag, DragSchillerNaumann>) {
+    if (s.sdf == SdfKind::baked) return pick_gas<Real, Drag, Integrator>(s, o, walls, rot, bake_spout_bed<Real>(s.geometry, s.sdf_cell));
+  }
+  return pick_gas<Real, Drag, Integrator>(s, o, walls, rot, SpoutBed<Real>(s.geometry));
+}
+
+template <class Real, class Drag, class Integrator>
+RunResult pick_walls(const Scene& s, const RunOptions& o) {
+  // All walls on fixed coefficients: the cheap FixedRestitution path, no spin arrays at all.
+  if (all_walls_fixed(s)) return pick_bed<Real, Drag, Integrator>(s, o, fixed_walls<Real>(s), false);
+  const WallModelSet<Real> models = wall_model_set<Real>(s);
+  return pick_bed<Real, Drag, Integrator>(s, o, models, models.any_rotation());
+}
+
+template <class Real, class Drag>
+RunResult pick_integrator(const Scene& s, const RunOptions& o) {
+  switch (s.integrator) {
+    case IntegratorKind::euler: return pick_walls<Real, Drag, IntegratorEuler>(s, o);
+    case IntegratorKind::exponential_midpoint: return pick_walls<Real, Drag, IntegratorExponentialMidpoint>(s, o);
+    case IntegratorKind::exponential: break;
+  }
+  return pick_walls<Real, Drag, IntegratorExponential>(s, o);
+}
+
+}  // namespace run_detail
+
+// One translation unit per precision (simulation_float.cpp, simulation_double.cpp), so the
+// instantiations compile in parallel.
+template <class Real>
+RunResult run_precision(const Scene& s, const RunOptions& o) {
+  using namespace run_detail;
+  switch (s.drag) {
+    case DragKind::stokes: return pick_integrator<Real, DragStokes>(s, o);
+    case DragKind::none: return pick_integrator<Real, DragNone>(s, o);
+    case DragKind::schiller_naumann: break;
+  }
+  return pick_integrator<Real, DragSchillerNaumann>(s, o);
+}
+
+}  // namespace spoutflow

@@ -1,0 +1,108 @@
+// test_lattice_run.cpp: the lattice gas in whole runs: the frozen field saved and reused gives
+// the same particles, transient and two-way coupling run and differ, unstable or mismatched
+// setups are refused before anything runs.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "scene.hpp"
+#include "simulation.hpp"
+
+using namespace spoutflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+Scene small(const std::string& out) {
+  Scene s = load_scene(std::string(SPOUTFLOW_SOURCE_DIR) + "/tests/scenes/wurster_small.toml");
+  s.lattice.cells_across = 16;   // coarser than the CLI test's 24: these tests check mechanics, not the flow
+  s.count = 2000;
+  s.steps = 300;
+  s.warmup = 0.05;
+  s.output_dir = out;
+  s.snapshot_interval = 0.0;
+  validate_scene(s);
+  return s;
+}
+
+RunResult run(const Scene& s) {
+  RunOptions o;
+  o.quiet = true;
+  o.write_outputs = true;
+  return run_scene(s, o);
+}
+
+std::string refusal(const Scene& s) {
+  try {
+    run(s);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("A frozen lattice field, saved and reused, gives the particles the same gas", "[lattice][run]") {
+  const fs::path root = fs::temp_directory_path() / "spoutflow-test-lattice-run";
+  fs::remove_all(root);
+  const Scene solved = small((root / "solved").string());
+  const RunResult a = run(solved);
+  CHECK(a.gas_report.lattice);
+  CHECK(a.gas_report.spinup_steps > 0);
+  CHECK(a.errors == 0);
+  CHECK(a.wall_violations == 0);
+  // the jet: gas rises in the draft tube far faster than in the annulus
+  CHECK(a.gas_report.zone_uz[zone_tube] > 2.0);
+  CHECK(std::abs(a.gas_report.zone_uz[zone_annulus]) < 1.0);
+  REQUIRE(fs::exists(root / "solved" / "gas_field.h5"));
+
+  Scene reused = small((root / "reused").string());
+  reused.lattice.field_file = (root / "solved" / "gas_field.h5").string();
+  const RunResult b = run(reused);
+  CHECK(b.gas_report.spinup_steps == 0);
+  CHECK(b.gas_report.field_from == reused.lattice.field_file);
+  CHECK(b.gas_report.zone_uz == a.gas_report.zone_uz);
+  CHECK(b.impacts == a.impacts);
+  for (int z = 0; z < num_zones; ++z) CHECK(b.zones[z].mean_vz == a.zones[z].mean_vz);
+
+  SECTION("a field from another lattice is refused, naming the key") {
+    Scene other = reused;
+    other.lattice.cells_across = 18;
+    const std::string m = refusal(other);
+    CHECK(m.find("lattice.field_file") != std::string::npos);
+    CHECK(m.find("a 18x18x66 field") != std::string::npos);             // the file's lattice (16 cells + layers)
+    CHECK(m.find("this scene's lattice is 20x20") != std::string::npos);   // and this scene's (18 cells)
+  }
+}
+
+TEST_CASE("Transient and two-way coupling advance the gas with the particles", "[lattice][run]") {
+  const fs::path root = fs::temp_directory_path() / "spoutflow-test-lattice-coupling";
+  fs::remove_all(root);
+  Scene t = small((root / "transient").string());
+  t.lattice.coupling = Coupling::transient;
+  Scene w = small((root / "two-way").string());
+  w.lattice.coupling = Coupling::two_way;
+  w.count = 20000;   // enough particles in the jet to matter to the gas
+  t.count = 20000;
+  const RunResult rt = run(t), rw = run(w);
+  for (const RunResult* r : {&rt, &rw}) {
+    CHECK(r->errors == 0);
+    CHECK(r->wall_violations == 0);
+    for (int z = 0; z < num_zones; ++z) CHECK(std::isfinite(r->gas_report.zone_uz[z]));
+  }
+  CHECK(rw.gas_report.coupling == "two-way");
+  // the particles' drag reaches the gas: the same scene without it ends with another field
+  CHECK(rw.gas_report.zone_uz != rt.gas_report.zone_uz);
+}
+
+TEST_CASE("An unstable lattice is refused before the run, naming tau and the remedy", "[lattice][run]") {
+  Scene s = small((fs::temp_directory_path() / "spoutflow-test-lattice-unstable").string());
+  s.lattice.smagorinsky = 0.0;
+  const std::string m = refusal(s);
+  CHECK(m.find("[lattice]") != std::string::npos);
+  CHECK(m.find("tau = 0.5") != std::string::npos);
+  CHECK(m.find("Set smagorinsky > 0") != std::string::npos);
+}
