@@ -27,6 +27,10 @@ struct BakedBed {
   Real h, inv_h;       // node spacing, m
   int nx, ny, nz;
   SpoutBed<Real> analytic;   // for zones only
+  // The trilinear interpolant of a distance field is not a distance: each component of its
+  // gradient is a node difference over h, at most 1, so |grad phi| <= sqrt(3). The push divides
+  // its trace advances and its free-flight bound by this.
+  static constexpr float lipschitz = 1.7320509f;
 
   KOKKOS_INLINE_FUNCTION SdfHit<Real> query(const Vec3<Real>& p) const {
     Real fx = (p.x - origin.x) * inv_h, fy = (p.y - origin.y) * inv_h, fz = (p.z - origin.z) * inv_h;

@@ -51,6 +51,10 @@ struct SpoutBed {
   bool has_cone;
   Real r_nozzle;
 
+  // phi is an exact distance: |grad phi| = 1, so no point moves closer to a wall than it moves
+  // (the sphere tracing and the free-flight bound of particle_push.hpp rely on it).
+  static constexpr float lipschitz = 1.0f;
+
   SpoutBed() = default;
   explicit SpoutBed(const SpoutBedParams& g) {
     const double Rv = 0.5 * g.vessel_diameter;

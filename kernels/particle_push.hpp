@@ -100,9 +100,10 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
     Vec3<Real> xend, vend;
     seg.end_state(remaining, xend, vend);
     Real vmax = seg.max_speed_to(vend);
-    // Free flight: phi is 1-Lipschitz, so a particle whose clearance bound exceeds the farthest
-    // it can move this step (vmax dt) meets no wall; its new bound is the old one less that.
-    const Real bound = Real(clearance(i)), reach = vmax * remaining;
+    // Free flight: phi changes by at most L |dx| (L = Bed::lipschitz, 1 for an exact SDF), so a
+    // particle whose clearance bound exceeds L vmax dt meets no wall; its new bound is the old
+    // one less that.
+    const Real bound = Real(clearance(i)), reach = vmax * remaining * Real(Bed::lipschitz);
     Real t_end = remaining, g_end;   // g_end: lower bound of phi - r at the end position
     if (bound > reach) {
       xs = xend;
@@ -131,7 +132,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
       bool truncated = false;
       while (ts < remaining) {
         if (++n_trace > P.max_trace) { truncated = true; break; }
-        const Real adv = vmax > Real(0) ? kmath::max(g, min_adv) / vmax : remaining;
+        const Real adv = vmax > Real(0) ? kmath::max(g * Real(1.0f / Bed::lipschitz), min_adv) / vmax : remaining;
         const Real t1 = kmath::min(ts + adv, remaining);
         const Vec3<Real> x1 = seg.position(t1);
         const Real g1 = bed.phi(x1) - r;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "kokkos_session.hpp"
+#include "stream_triad.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
 
@@ -44,10 +45,17 @@ int main(int argc, char** argv) {
     std::printf("# spoutflow push benchmark: %s, backend %s x %d, dt = %g s, median of %d\n", scene_path.c_str(),
                 Kokkos::DefaultExecutionSpace::name(), spoutflow::compat::concurrency(), base.dt, reps);
     std::printf("# particles start at rest in the annulus bed (the scene's injection, not timed); statistics sampling included\n");
-    std::printf("| %10s | %9s | %6s | %16s | %12s | %12s | %10s |\n", "particles", "precision", "steps", "particle-steps/s",
-                "ns/p-step", "B/particle", "MiB");
-    std::printf("|-----------:|----------:|-------:|-----------------:|-------------:|-------------:|-----------:|\n");
-    for (long long n = 100000; n <= max_n && !stats_only; n *= 10) {
+    // Roofline: the bytes one particle-step must move to and from memory, counted from the
+    // layout (particle_store.hpp, run_statistics.hpp): read x, y, z, vx, vy, vz, d (7 reals),
+    // status (1 B), the clearance bound (4 B) and the two tracking steps (8 B); write back the
+    // 6 reals, the bound and the tracking steps. Gas and SDF lookups are not counted (analytic,
+    // or a lattice of ~1-2 MB that stays in cache); impacts are rare.
+    const double bw = spoutflow::stream_triad_bandwidth();
+    std::printf("# STREAM triad (same threads): %.1f GB/s; roofline = bandwidth / bytes per particle-step\n", bw * 1e-9);
+    std::printf("| %10s | %9s | %6s | %16s | %12s | %12s | %10s | %10s | %14s | %9s |\n", "particles", "precision", "steps",
+                "particle-steps/s", "ns/p-step", "B/particle", "MiB", "B/p-step", "roofline p-s/s", "fraction");
+    std::printf("|-----------:|----------:|-------:|-----------------:|-------------:|-------------:|-----------:|-----------:|---------------:|----------:|\n");
+    for (long long n = 10000; n <= max_n && !stats_only; n *= 10) {
       for (const auto prec : {spoutflow::Precision::float32, spoutflow::Precision::float64}) {
         spoutflow::Scene s = base;
         s.count = n;
@@ -66,8 +74,11 @@ int main(int argc, char** argv) {
         }
         std::sort(rates.begin(), rates.end());
         const double med = rates[rates.size() / 2];
-        std::printf("| %10lld | %9s | %6lld | %16.4g | %12.2f | %12llu | %10.1f |\n", n, spoutflow::to_string(prec),
-                    (long long)s.steps, med, 1e9 / med, (unsigned long long)bpp, double(bpp) * double(n) / 1048576.0);
+        const double real = prec == spoutflow::Precision::float32 ? 4.0 : 8.0;
+        const double bstep = 13.0 * real + 25.0;
+        std::printf("| %10lld | %9s | %6lld | %16.4g | %12.2f | %12llu | %10.1f | %10.0f | %14.4g | %8.1f%% |\n", n,
+                    spoutflow::to_string(prec), (long long)s.steps, med, 1e9 / med, (unsigned long long)bpp,
+                    double(bpp) * double(n) / 1048576.0, bstep, bw / bstep, 100.0 * med / (bw / bstep));
         std::fflush(stdout);
       }
     }
