@@ -9,7 +9,7 @@ reference run with another seed gives the statistical noise floor: a knob whose 
 it cannot be told from the reference at this particle count.
 
 Writes perf/TRADEOFF.md (table, noise floor, recommendation) and perf/tradeoff.png (Pareto plot:
-cost against error in the mean draft-tube velocity).
+wall-clock time against error in the mean draft-tube velocity).
 
   python3 perf/tradeoff.py [--particles N] [--time T] [--warmup W] [--cli build/release/bin/spoutflow]
 """
@@ -45,6 +45,7 @@ def metrics(s):
     c = s.get("circulation", {})
     return {
         "rate": s["particle_steps_per_s"],
+        "wall": s["wall_clock_s"],
         "tube": z["draft_tube"]["mean_vz_m_per_s"],
         "annulus": z["annulus"]["mean_vz_m_per_s"],
         "circ": c.get("circulation_rate_particles_per_s", float("nan")),
@@ -114,13 +115,13 @@ def main():
     wall = time.time() - t0
 
     def line(name, m):
-        return (f"| {name} | {m['rate']:.3g} | {m['rate'] / R['rate']:.2f} | {m['tube']:+.3f} | {100 * rel(m['tube'], R['tube']):.1f} % "
+        return (f"| {name} | {m['rate']:.3g} | {m['wall']:.1f} | {R['wall'] / m['wall']:.2f} | {m['tube']:+.3f} | {100 * rel(m['tube'], R['tube']):.1f} % "
                 f"| {m['annulus']:+.3f} | {100 * rel(m['annulus'], R['annulus']):.1f} % | {m['circ']:.4g} | "
                 f"{100 * rel(m['circ'], R['circ']):.1f} % | {m['cycle']:.3g} | {100 * rel(m['cycle'], R['cycle']):.1f} % | "
                 f"{m['inside']} | {m['errors']} | {m['truncated']} |")
 
-    head = ("| variant | particle-steps/s | speed vs ref | tube v_z (m/s) | err | annulus v_z | err | circulation (1/s) "
-            "| err | mean cycle (s) | err | in walls | lost | truncated steps |\n|:--|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
+    head = ("| variant | particle-steps/s | wall s | speed vs ref | tube v_z (m/s) | err | annulus v_z | err | circulation (1/s) "
+            "| err | mean cycle (s) | err | in walls | lost | truncated steps |\n|:--|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
     md = [
         "# spoutflow: the speed/accuracy trade of the flagship scene",
         "",
@@ -139,12 +140,14 @@ def main():
     md += [line(n, m) for n, m in model_rows]
     floor = max(rel(N["tube"], R["tube"]), 1e-9)
     ok = [(n, m) for n, m in rows if rel(m["tube"], R["tube"]) <= 2 * floor and m["inside"] == 0 and m["errors"] == 0]
-    best = max(ok, key=lambda r: r[1]["rate"]) if ok else None
+    best = min(ok, key=lambda r: r[1]["wall"]) if ok else None
     md += ["", "## Recommendation", ""]
     if best:
-        md.append(f"Fastest variant within twice the noise floor ({100 * floor:.1f} %) of the reference in the mean "
-                  f"tube velocity, with no particle in a wall: **{best[0]}** ({best[1]['rate']:.3g} particle-steps/s, "
-                  f"{best[1]['rate'] / R['rate']:.2f}x the reference).")
+        md.append(f"Cost is the wall-clock time for the same simulated time (particle-steps/s alone favours small dt: "
+                  f"a shorter step is cheaper, but there are more of them). Fastest variant within twice the noise floor "
+                  f"({100 * floor:.1f} %) of the reference in the mean tube velocity, with no particle in a wall and none "
+                  f"lost: **{best[0]}** ({best[1]['wall']:.1f} s, {R['wall'] / best[1]['wall']:.2f}x faster than the "
+                  f"reference).")
     md.append("")
     with open(os.path.join(ROOT, "perf", "TRADEOFF.md"), "w") as f:
         f.write("\n".join(md))
@@ -160,13 +163,13 @@ def main():
     fig, ax = plt.subplots(figsize=(7, 5))
     for n, m in rows:
         e = max(100 * rel(m["tube"], R["tube"]), 1e-3)
-        ax.scatter(m["rate"], e, color="C0")
-        ax.annotate(n.split(":")[0], (m["rate"], e), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        ax.scatter(m["wall"], e, color="C0")
+        ax.annotate(n.split(":")[0], (m["wall"], e), fontsize=7, xytext=(3, 3), textcoords="offset points")
     ax.axhline(100 * floor, color="grey", ls="--", label="noise floor (seed)")
-    ax.scatter(R["rate"], 1e-3, marker="*", s=120, color="C3", label="reference")
+    ax.scatter(R["wall"], 1e-3, marker="*", s=120, color="C3", label="reference (error 0, drawn at 1e-3 %)")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("particle-steps/s")
+    ax.set_xlabel("wall-clock s for the same simulated time (lower is cheaper)")
     ax.set_ylabel("error in mean draft-tube v_z (%)")
     ax.set_title(f"flagship speed/accuracy, {args.particles} particles, {args.time} s")
     ax.legend(fontsize=8)

@@ -205,6 +205,9 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
       if (s.snapshot_particles > 0) keep_lowest_ids(f, std::size_t(s.snapshot_particles));
       snapshots->add(f);
       res.snapshots += 1;
+      if constexpr (has_lattice) {   // a gas that changes is snapshotted with the particles (gas.xdmf)
+        if (s.lattice.coupling != Coupling::frozen) snapshots->add(lat->frame(step, double(step) * s.dt));
+      }
     }
     if (ckpt_every > 0 && step % ckpt_every == 0 && step < nsteps) {
       total_seconds = earlier_seconds + timer.seconds();

@@ -24,3 +24,16 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the XDMF index does not check out:\n${out}\n${err}")
 endif()
 message(STATUS "${out}")
+# a transient lattice gas is snapshotted with the particles: its own XDMF index, checked the same way
+get_filename_component(scenes ${SCENE} DIRECTORY)
+execute_process(COMMAND ${CLI} run ${scenes}/wurster_transient.toml --particles 500 --steps 60 --quiet --out ${OUT}/transient --snapshots 0.01
+                        --warmup 0.005 --threads 2
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "transient run failed (${rc}):\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${PYTHON} ${CHECK} ${OUT}/transient/gas.xdmf 3 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the gas XDMF index does not check out:\n${out}\n${err}")
+endif()
+message(STATUS "${out}")
