@@ -10,6 +10,7 @@
 // with the std:: math that Kokkos' own functions call on the host.
 #include <cmath>
 #define KOKKOS_INLINE_FUNCTION inline
+#define KOKKOS_FORCEINLINE_FUNCTION inline
 #define KOKKOS_FUNCTION
 namespace spoutflow::kmath {
 using std::sqrt; using std::exp; using std::expm1; using std::pow; using std::atan2; using std::cos;
