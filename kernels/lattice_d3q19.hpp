@@ -210,6 +210,12 @@ struct LatticeDims {
 
 template <class Real, class Mem>
 using PopulationView = Kokkos::View<Real**, Kokkos::LayoutLeft, Mem>;    // (ncell, 19)
+// The 19 pull offsets of a lattice, by value into a kernel (a plain array cannot be captured
+// by value; a type local to the function cannot be captured by a CUDA device lambda).
+struct LatticePullOffsets {
+  int v[d3q19::Q];
+};
+
 template <class Real, class Mem>
 using CellVectorView = Kokkos::View<Real**, Kokkos::LayoutLeft, Mem>;    // (ncell, 3)
 
@@ -238,7 +244,7 @@ void stream_collide_bulk(const Exec& exec, const LatticeDims& dims, const Kokkos
                          const CellVectorView<Real, Mem>& force, const TrtParams<Real>& p) {
   static_assert(Kokkos::SpaceAccessibility<Exec, Mem>::accessible, "lattice views must be accessible from Exec");
   constexpr int B = LatticeBulkBlock<Exec>::value;
-  struct Offsets { int v[d3q19::Q]; } offs;   // precomputed pull offsets (a plain array cannot be captured by value)
+  LatticePullOffsets offs;   // precomputed pull offsets
   for (int q = 0; q < d3q19::Q; ++q) offs.v[q] = dims.offset(q);
   if (dims.nx < 3 || dims.ny < 3 || dims.nz < 3) return;   // no bulk cell possible
   const int lo = dims.index(1, 1, 1), hi = dims.index(dims.nx - 2, dims.ny - 2, dims.nz - 2) + 1;
