@@ -20,6 +20,11 @@
 #include "lattice_solver.hpp"
 #include "spout_bed.hpp"
 
+// These tests drive the lattice on the host backends (Serial for the small lattices, OpenMP,
+// and Serial against OpenMP for determinism) with host-side geometry; a CUDA build (which has no
+// GPU to run them here) compiles the lattice kernels through the engine and spoutflow_bench_lattice.
+#if !defined(KOKKOS_ENABLE_CUDA)
+
 using namespace spoutflow;
 
 namespace {
@@ -447,3 +452,5 @@ TEST_CASE("lattice: the sampler reproduces a linear field and never reads a soli
   CHECK(vnh(1, 0) == Approx(2.0 * lin(5.5, 1.5, 3.5, 0)));
   for (int d = 0; d < 3; ++d) { CHECK(vhh(5, d) == 0.0); CHECK(vnh(5, d) == 0.0); }
 }
+
+#endif  // !KOKKOS_ENABLE_CUDA
