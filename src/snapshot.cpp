@@ -19,11 +19,14 @@ std::string step_name(const char* kind, std::int64_t step) {
   return buf;
 }
 
+// A dataset of n values (IoError naming the file and dataset otherwise).
 template <class T>
-void expect_size(const H5In& in, const std::string& name, const std::vector<T>& v, std::size_t n) {
+std::vector<T> read_sized(const H5In& in, const std::string& name, std::size_t n) {
+  std::vector<T> v = in.read<T>(name);
   if (v.size() != n)
     throw IoError(in.path() + ": dataset " + name + " has " + std::to_string(v.size()) + " values, expected " +
                   std::to_string(n));
+  return v;
 }
 
 std::string time_text(double t) {
@@ -39,6 +42,13 @@ std::string item(const std::string& file, const std::string& set, const std::str
   o << "<DataItem Format=\"HDF\" Dimensions=\"" << dims << "\" NumberType=\"" << type << "\" Precision=\"" << precision
     << "\">" << file << ":" << set << "</DataItem>";
   return o.str();
+}
+
+// Adds a frame to an index, replacing one of the same step (a rerun of that step).
+void upsert(std::vector<SnapshotRef>& list, const SnapshotRef& ref) {
+  list.erase(std::remove_if(list.begin(), list.end(), [&](const SnapshotRef& r) { return r.step == ref.step; }),
+             list.end());
+  list.push_back(ref);
 }
 
 std::string xdmf_document(const std::string& name, const std::string& grids) {
@@ -73,22 +83,14 @@ ParticleFrame read_particle_frame(const std::string& path) {
   f.step = in.attribute_int("step");
   f.x = in.read<double>("particles/x");
   const std::size_t n = f.x.size();
-  f.y = in.read<double>("particles/y");
-  f.z = in.read<double>("particles/z");
-  f.vx = in.read<double>("particles/vx");
-  f.vy = in.read<double>("particles/vy");
-  f.vz = in.read<double>("particles/vz");
-  f.id = in.read<std::int64_t>("particles/id");
-  f.zone = in.read<std::int8_t>("particles/zone");
-  f.last_wall = in.read<std::int8_t>("particles/last_wall");
-  expect_size(in, "particles/y", f.y, n);
-  expect_size(in, "particles/z", f.z, n);
-  expect_size(in, "particles/vx", f.vx, n);
-  expect_size(in, "particles/vy", f.vy, n);
-  expect_size(in, "particles/vz", f.vz, n);
-  expect_size(in, "particles/id", f.id, n);
-  expect_size(in, "particles/zone", f.zone, n);
-  expect_size(in, "particles/last_wall", f.last_wall, n);
+  f.y = read_sized<double>(in, "particles/y", n);
+  f.z = read_sized<double>(in, "particles/z", n);
+  f.vx = read_sized<double>(in, "particles/vx", n);
+  f.vy = read_sized<double>(in, "particles/vy", n);
+  f.vz = read_sized<double>(in, "particles/vz", n);
+  f.id = read_sized<std::int64_t>(in, "particles/id", n);
+  f.zone = read_sized<std::int8_t>(in, "particles/zone", n);
+  f.last_wall = read_sized<std::int8_t>(in, "particles/last_wall", n);
   return f;
 }
 
@@ -126,14 +128,10 @@ GasFrame read_gas_frame(const std::string& path) {
   f.dx = in.attribute_double("dx");
   f.origin = {in.attribute_double("origin_x"), in.attribute_double("origin_y"), in.attribute_double("origin_z")};
   const std::size_t cells = std::size_t(f.nx) * std::size_t(f.ny) * std::size_t(f.nz);
-  f.ux = in.read<double>("gas/ux");
-  f.uy = in.read<double>("gas/uy");
-  f.uz = in.read<double>("gas/uz");
-  f.solid = in.read<std::uint8_t>("gas/solid");
-  expect_size(in, "gas/ux", f.ux, cells);
-  expect_size(in, "gas/uy", f.uy, cells);
-  expect_size(in, "gas/uz", f.uz, cells);
-  expect_size(in, "gas/solid", f.solid, cells);
+  f.ux = read_sized<double>(in, "gas/ux", cells);
+  f.uy = read_sized<double>(in, "gas/uy", cells);
+  f.uz = read_sized<double>(in, "gas/uz", cells);
+  f.solid = read_sized<std::uint8_t>(in, "gas/solid", cells);
   return f;
 }
 
@@ -237,10 +235,7 @@ void keep_lowest_ids(ParticleFrame& f, std::size_t n) {
 std::string SnapshotSeries::add(const ParticleFrame& f) {
   const std::string rel = step_name("particles", f.step);
   write_particle_frame(dir_ + "/" + rel, f);
-  particles_.erase(std::remove_if(particles_.begin(), particles_.end(),
-                                  [&](const SnapshotRef& r) { return r.step == f.step; }),
-                   particles_.end());
-  particles_.push_back({f.step, f.time, f.size(), rel});
+  upsert(particles_, {f.step, f.time, f.size(), rel});
   write_file_atomic(dir_ + "/particles.xdmf", particles_xdmf(particles_));
   return dir_ + "/" + rel;
 }
@@ -248,9 +243,7 @@ std::string SnapshotSeries::add(const ParticleFrame& f) {
 std::string SnapshotSeries::add(const GasFrame& f) {
   const std::string rel = step_name("gas", f.step);
   write_gas_frame(dir_ + "/" + rel, f);
-  gas_.erase(std::remove_if(gas_.begin(), gas_.end(), [&](const SnapshotRef& r) { return r.step == f.step; }),
-             gas_.end());
-  gas_.push_back({f.step, f.time, f.ux.size(), rel});
+  upsert(gas_, {f.step, f.time, f.ux.size(), rel});
   gas_shape_.nx = f.nx;
   gas_shape_.ny = f.ny;
   gas_shape_.nz = f.nz;
