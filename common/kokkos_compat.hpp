@@ -24,6 +24,7 @@ template <class T> inline constexpr T clamp(T a, T lo, T hi) { return a < lo ? l
 
 #include <Kokkos_Core.hpp>
 #include <Kokkos_ScatterView.hpp>
+#include <Kokkos_Sort.hpp>   // BinSort (particle_sort.hpp); the same header in 3.4, 4.x and 5.x
 #include <string>
 
 #ifndef KOKKOS_VERSION

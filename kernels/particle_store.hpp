@@ -29,6 +29,15 @@ struct ParticleStore {
         wx("wx", rotation ? n : 0), wy("wy", rotation ? n : 0), wz("wz", rotation ? n : 0),
         id("id", n), impacts("impacts", n), status("status", n), last_wall("last_wall", n), clearance("clearance", n) {}
 
+  // Every per-particle View with its name, f(name, view): what a checkpoint saves and a
+  // reordering (particle_sort.hpp) permutes. Add a new array here and both follow.
+  template <class F>
+  void for_each_view(F&& f) const {
+    f("x", x); f("y", y); f("z", z); f("vx", vx); f("vy", vy); f("vz", vz); f("d", d);
+    f("wx", wx); f("wy", wy); f("wz", wz);
+    f("id", id); f("impacts", impacts); f("status", status); f("last_wall", last_wall); f("clearance", clearance);
+  }
+
   std::size_t size() const { return x.extent(0); }
   bool has_rotation() const { return wx.extent(0) == x.extent(0) && x.extent(0) > 0; }
   static constexpr std::size_t bytes_per_particle(bool rotation = false) {

@@ -488,6 +488,7 @@ const std::vector<Section>& schema() {
                     SCENE_FIELD(integrator)),
              real("warmup", at_least(0.0), "s", SCENE_FIELD(warmup)),
              real("sample_interval", above(0.0), "s", SCENE_FIELD(sample_interval)),
+             integer("sort_interval", between(0.0, 1e9), SCENE_FIELD(sort_interval)),
          }},
         {"gas",
          {

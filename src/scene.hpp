@@ -93,6 +93,7 @@ struct Scene {
   IntegratorKind integrator = IntegratorKind::exponential;
   double warmup = 0.0;              // s of simulated time before statistics are sampled
   double sample_interval = 1e-3;    // s between statistics samples
+  std::int64_t sort_interval = 0;   // steps between sorts of the particles by gas-lattice cell (0: never; particle_sort.hpp)
 
   // [gas]
   GasKind gas = GasKind::analytic;

@@ -2,6 +2,7 @@
 #include "scene_setup.hpp"
 
 #include "lattice_gas.hpp"
+#include "particle_sort.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -141,7 +142,9 @@ std::uint64_t particle_bytes(const Scene& s) {
   const bool spin = !all_walls_fixed(s) && wall_model_set<double>(s).any_rotation();   // as the run decides it
   const std::uint64_t per = s.precision == Precision::float32 ? ParticleStore<float>::bytes_per_particle(spin)
                                                               : ParticleStore<double>::bytes_per_particle(spin);
-  return (per + RunStatistics<Kokkos::HostSpace>::bytes_per_particle(s.statistics.tracking)) * std::uint64_t(s.count);
+  const std::uint64_t sort = s.sort_interval > 0 ? sort_bytes_per_particle : 0;   // held while a sort runs
+  return (per + RunStatistics<Kokkos::HostSpace>::bytes_per_particle(s.statistics.tracking) + sort) *
+         std::uint64_t(s.count);
 }
 
 std::uint64_t available_memory_bytes() {

@@ -102,6 +102,9 @@ struct RunResult {
   CirculationResult circulation;
   ProfileResult profiles;
   double stats_seconds = 0.0;           // wall-clock s in the sampling kernels (zones, profiles); tracking runs inside the push
+  double sort_seconds = 0.0;            // wall-clock s in particle sorts (run.sort_interval), inside wall_seconds
+  double measured_seconds = 0.0;        // wall-clock s of the steps after the warm-up (a benchmark's window)
+  double measured_rate = 0.0;           // particle-steps/s over those steps
   std::int64_t restart_step = 0;        // step the run continued from (0: started fresh)
   std::int64_t snapshots = 0;           // particle snapshots written by this run
   std::string checkpoint;               // checkpoint written at the end ("" if none)

@@ -11,6 +11,7 @@
 
 #include "checkpoint.hpp"
 #include "lattice_gas.hpp"
+#include "particle_sort.hpp"
 #include "sdf_grid.hpp"
 #include "summary.hpp"
 #include "two_way_coupling.hpp"
@@ -46,21 +47,7 @@ void visit_state(Archive& ar, const ParticleStore<Real, Mem>& p, const RunStatis
                  double& wall_seconds, Lattice* lat) {
   ar.io_scalar("step", step);
   ar.io_scalar("wall_seconds", wall_seconds);
-  ar.io("particles/x", p.x);
-  ar.io("particles/y", p.y);
-  ar.io("particles/z", p.z);
-  ar.io("particles/vx", p.vx);
-  ar.io("particles/vy", p.vy);
-  ar.io("particles/vz", p.vz);
-  ar.io("particles/d", p.d);
-  ar.io("particles/wx", p.wx);
-  ar.io("particles/wy", p.wy);
-  ar.io("particles/wz", p.wz);
-  ar.io("particles/id", p.id);
-  ar.io("particles/impacts", p.impacts);
-  ar.io("particles/status", p.status);
-  ar.io("particles/last_wall", p.last_wall);
-  ar.io("particles/clearance", p.clearance);
+  p.for_each_view([&ar](const char* name, const auto& v) { ar.io(std::string("particles/") + name, v); });
   st.for_each_view([&ar](const auto& v) { ar.io("statistics/" + v.label(), v); });
   if constexpr (!std::is_same_v<Lattice, NoLattice>) {
     if (lat->solver) {   // a solved lattice (a field read from a file is re-read at restart)
@@ -164,16 +151,37 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
     out.commit();
   };
 
+  // Sorting by the gas lattice's cells (or, with an analytic gas, a grid of the same spacing).
+  const LatticeBox sort_box = LatticeBox::around(s.geometry, s.geometry.vessel_diameter / double(s.lattice.cells_across));
+  const SortGrid sort_grid{sort_box.origin[0], sort_box.origin[1], sort_box.origin[2], 1.0 / sort_box.dx,
+                           sort_box.n[0], sort_box.n[1], sort_box.n[2]};
+  auto sort_tracking = [&st](const auto& sorter) {
+    if (st.pass_start.extent(0) == 0) return;   // tracking off
+    sorter.sort(st.pass_start);
+    sorter.sort(st.last_entry);
+  };
+
   RunResult res;
   res.restart_step = done;
   const std::int64_t first = done + 1;
   Progress progress(opts.quiet, opts.progress_every, double(nsteps) * s.dt, s.count, double(done) * s.dt);
   Kokkos::fence();
   Kokkos::Timer timer;
-  double stats_seconds = 0.0;
+  double stats_seconds = 0.0, sort_seconds = 0.0, measure_start = 0.0;
   for (std::int64_t step = first; step <= nsteps; ++step) {
     prm.step = std::uint64_t(step);
     const bool measuring = step > warm_steps;
+    if (step == std::max(first, warm_steps + 1)) {
+      Kokkos::fence();
+      measure_start = timer.seconds();
+    }
+    // On the global step count, so that a restarted run sorts where the whole run would.
+    if (s.sort_interval > 0 && (step - 1) % s.sort_interval == 0) {
+      const double t_sort = timer.seconds();
+      sort_particles(exec, p, sort_grid, sort_tracking);
+      Kokkos::fence();
+      sort_seconds += timer.seconds() - t_sort;
+    }
     // The circulation tracker runs inside the push, on each particle's new position.
     PushTally t;
     if constexpr (has_lattice) {
@@ -244,6 +252,10 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   res.warmup = double(warm_steps) * s.dt;
   res.samples = st.samples(0);
   res.stats_seconds = stats_seconds;
+  res.sort_seconds = sort_seconds;
+  res.measured_seconds = res.wall_seconds - measure_start;
+  const std::int64_t measured_steps = nsteps - std::max(first - 1, warm_steps);
+  res.measured_rate = res.measured_seconds > 0 ? double(measured_steps) * double(s.count) / res.measured_seconds : 0.0;
   res.bytes_per_particle += RunStatistics<Mem>::bytes_per_particle(st.layout.tracking);
   const double measured = double(nsteps - warm_steps) * s.dt;
   collect_statistics(st, s.diameter, s.density, measured, res);

@@ -72,7 +72,9 @@ class SnapshotSeries {
 // Keeps the particles with id < n (a fixed subset across the frames of a run).
 void keep_lowest_ids(ParticleFrame& f, std::size_t n);
 
-// Copies the particles from wherever they live and adds the zone of each.
+// Copies the particles from wherever they live, in id order (ids are 0..n-1, so particle i goes
+// to row id(i): a frame's rows are the same particles in every frame, however a sort
+// (particle_sort.hpp) reordered the arrays), and adds the zone of each.
 template <class Real, class Mem>
 ParticleFrame particle_frame(const ParticleStore<Real, Mem>& p, const SpoutBed<double>& bed, std::int64_t step,
                              double time) {
@@ -80,10 +82,12 @@ ParticleFrame particle_frame(const ParticleStore<Real, Mem>& p, const SpoutBed<d
   f.step = step;
   f.time = time;
   const std::size_t n = p.size();
-  auto copy = [n](const auto& view, auto& out) {
+  const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
+  auto copy = [n, &id](const auto& view, auto& out) {
     const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view);
     out.resize(n);
-    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<typename std::decay_t<decltype(out)>::value_type>(h(i));
+    for (std::size_t i = 0; i < n; ++i)
+      out[id(i)] = static_cast<typename std::decay_t<decltype(out)>::value_type>(h(i));
   };
   copy(p.x, f.x);
   copy(p.y, f.y);
@@ -92,12 +96,13 @@ ParticleFrame particle_frame(const ParticleStore<Real, Mem>& p, const SpoutBed<d
   copy(p.vy, f.vy);
   copy(p.vz, f.vz);
   copy(p.id, f.id);
-  const auto wall = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.last_wall);
+  std::vector<std::uint8_t> wall;
+  copy(p.last_wall, wall);
   f.zone.resize(n);
   f.last_wall.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     f.zone[i] = std::int8_t(bed.zone(Vec3<double>{f.x[i], f.y[i], f.z[i]}));
-    f.last_wall[i] = wall(i) == 255 ? std::int8_t(-1) : std::int8_t(wall(i));
+    f.last_wall[i] = wall[i] == 255 ? std::int8_t(-1) : std::int8_t(wall[i]);
   }
   return f;
 }

@@ -69,6 +69,7 @@ std::string summary_json(const RunResult& r) {
   o << "  \"warmup_s\": " << num(r.warmup) << ",\n  \"statistics_samples\": " << r.samples << ",\n";
   o << "  \"wall_clock_s\": " << num(r.wall_seconds) << ",\n";
   o << "  \"statistics_wall_clock_s\": " << num(r.stats_seconds) << ",\n";
+  o << "  \"sort_wall_clock_s\": " << num(r.sort_seconds) << ",\n";
   o << "  \"particle_steps_per_s\": " << num(r.particle_steps_per_second) << ",\n";
   o << "  \"bytes_per_particle\": " << r.bytes_per_particle << ",\n";
   o << "  \"fates\": {\"active\": " << r.active << ", \"error\": " << r.errors << "},\n";
@@ -256,10 +257,16 @@ void print_summary(const RunResult& r, std::ostream& os) {
                 r.version.c_str(), r.scene.c_str(), (long long)r.particles, (long long)r.steps, r.dt, r.simulated_time,
                 r.precision.c_str(), r.integrator.c_str());
   os << line;
-  std::snprintf(line, sizeof line, "backend %s x %d   %.3g particle-steps/s   %.2f s wall   %llu B/particle%s\n\n",
+  std::snprintf(line, sizeof line, "backend %s x %d   %.3g particle-steps/s   %.2f s wall   %llu B/particle%s\n",
                 r.backend.c_str(), r.threads, r.particle_steps_per_second, r.wall_seconds,
                 (unsigned long long)r.bytes_per_particle, r.rotation ? "   (spin tracked)" : "");
   os << line;
+  if (r.sort_seconds > 0) {
+    std::snprintf(line, sizeof line, "particle sorts by gas cell: %.2f s of the wall time (%.1f %%)\n", r.sort_seconds,
+                  100.0 * r.sort_seconds / r.wall_seconds);
+    os << line;
+  }
+  os << "\n";
   const GasReport& g = r.gas_report;
   if (g.lattice) {
     std::snprintf(line, sizeof line,

@@ -14,7 +14,7 @@ foreach(threads 1 2)
   endif()
   file(READ ${OUT}/t${threads}/summary.json json${threads})
   # drop the lines that legitimately differ: timing, throughput and thread count
-  string(REGEX REPLACE "\"(wall_clock_s|statistics_wall_clock_s|particle_steps_per_s|threads|spinup_wall_s|spinup_mlups)\": [^,\n]*,?" "" stats${threads} "${json${threads}}")
+  string(REGEX REPLACE "\"(wall_clock_s|statistics_wall_clock_s|sort_wall_clock_s|particle_steps_per_s|threads|spinup_wall_s|spinup_mlups)\": [^,\n]*,?" "" stats${threads} "${json${threads}}")
 endforeach()
 if(NOT stats1 STREQUAL stats2)
   message(FATAL_ERROR "statistics differ between 1 and 2 threads:\n--- 1 thread\n${stats1}\n--- 2 threads\n${stats2}")

@@ -23,6 +23,7 @@ Scene small_flagship(const std::string& preset, const std::string& out, bool lat
   if (lattice) {
     s.lattice.coupling = Coupling::transient;
     s.lattice.cells_across = 12;   // the restart of the lattice state is tested, not the flow
+    s.sort_interval = 7;           // and of a sorted order: the split at step 200 falls between two sorts
   }
   s.count = 1500;
   s.steps = 400;
