@@ -15,6 +15,11 @@ option(SPOUTFLOW_BUILD_TESTS "Build the Catch2 tests" ON)
 option(SPOUTFLOW_BUILD_PERF "Build the benchmarks in perf/" ON)
 option(SPOUTFLOW_WERROR "Treat warnings as errors" OFF)
 option(SPOUTFLOW_REQUIRE_CUDA "Fail unless the Kokkos found has CUDA (the cuda preset)" OFF)
+# The default build is for any x86-64 (SSE2): what CI and a user's first build get. The native
+# preset compiles for the CPU it runs on (AVX2/AVX-512 where present): faster kernels, binaries
+# that may not run on another machine, and results that differ from the default build's in the
+# last bits (FMA contraction); perf/RESULTS.md measures both.
+option(SPOUTFLOW_NATIVE "Compile for this machine's CPU (-march=native; the native preset)" OFF)
 
 # Kokkos: a user's own (-DKokkos_ROOT=...) wins; otherwise the one tools/bootstrap.sh built.
 set(_spoutflow_kokkos_cache "$ENV{HOME}/.cache/spoutflow/kokkos-3.4.01-openmp")
@@ -39,6 +44,9 @@ find_package(CLI11 REQUIRED)
 add_library(spoutflow_warnings INTERFACE)
 target_compile_options(spoutflow_warnings INTERFACE -Wall -Wextra
   $<$<BOOL:${SPOUTFLOW_WERROR}>:-Werror>)
+if(SPOUTFLOW_NATIVE)
+  target_compile_options(spoutflow_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+endif()
 
 add_subdirectory(common)
 # CUDA: nvcc only warns when device code calls host-only code (20011/20014, constexpr: 20013/20015)

@@ -25,9 +25,9 @@ struct SortGrid {
   std::uint64_t cells() const { return std::uint64_t(nx) * std::uint64_t(ny) * std::uint64_t(nz); }
 };
 
-// Bytes per particle a sort holds while it runs (key 8, permutation 4, one scratch copy of the
-// widest array 8, bin counts and offsets 2 per 4 particles); the memory check adds them.
-constexpr std::size_t sort_bytes_per_particle = 8 + 4 + 8 + 2;
+// Bytes per particle a sorter holds for the whole run (key 8, scratch 8, BinSort's permutation 8,
+// bin offsets 8 and counts 4); the memory check adds them when sorting is on.
+constexpr std::size_t sort_bytes_per_particle = 8 + 8 + 8 + 8 + 4;
 
 namespace sort_detail {
 KOKKOS_INLINE_FUNCTION int cell_coord(double s, int n) {
@@ -37,38 +37,82 @@ KOKKOS_INLINE_FUNCTION int cell_coord(double s, int n) {
 }
 }  // namespace sort_detail
 
-// Sorts p (and, through extra(sorter), any other per-particle View) by grid cell, then id.
-// extra is called with the BinSort after the particle arrays are permuted; it must call
-// sorter.sort(v) on each View of extent p.size() it owns.
-template <class Exec, class Real, class Mem, class Extra>
-void sort_particles(const Exec&, const ParticleStore<Real, Mem>& p, const SortGrid& g, Extra&& extra) {
-  const std::size_t n = p.size();
-  if (n < 2) return;
+// Sorts the particles of a run, again and again, with buffers allocated once: allocating them
+// per sort cost more than the sort (page faults on ~36 MB per 10^6 particles).
+template <class Exec, class Mem = typename Exec::memory_space>
+class ParticleSorter {
+ public:
   using KeyView = Kokkos::View<std::uint64_t*, Mem>;
-  const KeyView key("spoutflow::sort::key", n);
-  const auto x = p.x, y = p.y, z = p.z;
-  const auto id = p.id;
-  const std::uint64_t nn = n;
-  Kokkos::parallel_for(
-      "spoutflow::sort::key", Kokkos::RangePolicy<Exec>(0, n), KOKKOS_LAMBDA(const std::size_t i) {
-        const int ci = sort_detail::cell_coord((double(x(i)) - g.x0) * g.inv_h, g.nx);
-        const int cj = sort_detail::cell_coord((double(y(i)) - g.y0) * g.inv_h, g.ny);
-        const int ck = sort_detail::cell_coord((double(z(i)) - g.z0) * g.inv_h, g.nz);
-        const std::uint64_t cell = std::uint64_t(ci) + std::uint64_t(g.nx) * (std::uint64_t(cj) + std::uint64_t(g.ny) * ck);
-        key(i) = cell * nn + id(i);
-      });
-  // n / 4 bins over the key range: a cell's particles spread over its share of the bins by id,
-  // so a bin holds a few keys even in the crowded bed, and BinSort's within-bin (exchange) sort
-  // stays cheap. Keys below 2^53 bin exactly in BinOp1D's double arithmetic.
-  const int bins = int(std::max<std::size_t>(1, n / 4));
   using Op = Kokkos::BinOp1D<KeyView>;
-  const Op op(bins, std::uint64_t(0), g.cells() * nn);
-  Kokkos::BinSort<KeyView, Op> sorter(key, 0, int(n), op, /*sort_within_bins*/ true);
-  sorter.create_permute_vector();
-  p.for_each_view([&sorter, n](const char*, const auto& v) {
-    if (v.extent(0) == n) sorter.sort(v);   // the rotation arrays are empty without a spinning wall model
-  });
-  extra(sorter);
-}
+  using Sorter = Kokkos::BinSort<KeyView, Op>;
+
+  // n bins over the key range: a cell's particles spread over its n / cells bins by id, so a
+  // bin holds about (the cell's occupancy / the mean occupancy) keys whatever n is, ~10 in the
+  // resting bed; BinSort's within-bin exchange sort is quadratic in that. Keys below 2^53 bin
+  // exactly in BinOp1D's double arithmetic (the scene check keeps cells x n below 9e15).
+  ParticleSorter(std::size_t n, const SortGrid& g)
+      : n_(n), grid_(g), key_("spoutflow::sort::key", n),
+        scratch_(Kokkos::view_alloc(Kokkos::WithoutInitializing, "spoutflow::sort::scratch"), n),
+        sorter_(key_, 0, int(n), Op(int(std::max<std::size_t>(n, 1)), std::uint64_t(0), g.cells() * std::uint64_t(n)),
+                /*sort_within_bins*/ true) {}
+
+  // Sorts p by grid cell, then id; extra(permute) must call permute(v) on each other View of
+  // extent p.size() that belongs to the particles (the statistics' tracking arrays).
+  template <class Real, class Extra>
+  void sort(const ParticleStore<Real, Mem>& p, Extra&& extra) {
+    if (n_ < 2) return;
+    fill_keys(p);
+    // BinSort counts into its bin counts on top of what they hold, and 3.4 to 5.x zero them only
+    // between counting and binning, so a second create_permute_vector() would count twice:
+    // zero them here (the const View it hands out is that same non-const allocation).
+    const auto counts = sorter_.get_bin_count();
+    const Kokkos::View<int*, Mem, Kokkos::MemoryTraits<Kokkos::Unmanaged>> c(const_cast<int*>(counts.data()),
+                                                                             counts.extent(0));
+    Kokkos::deep_copy(c, 0);
+    sorter_.create_permute_vector();
+    auto permute = [this](const auto& v) { this->permute(v); };
+    p.for_each_view([this, &permute](const char*, const auto& v) {
+      if (v.extent(0) == n_) permute(v);   // the rotation arrays are empty without a spinning wall model
+    });
+    extra(permute);
+  }
+
+  // v(i) <- v(perm(i)) through the scratch buffer (public: it launches a kernel, STYLE).
+  template <class V>
+  void permute(const V& v) const {
+    using T = typename V::non_const_value_type;
+    static_assert(sizeof(T) <= sizeof(std::uint64_t), "the scratch buffer holds 8-byte elements");
+    const Kokkos::View<T*, Mem, Kokkos::MemoryTraits<Kokkos::Unmanaged>> tmp(reinterpret_cast<T*>(scratch_.data()), n_);
+    const auto perm = sorter_.get_permute_vector();
+    Kokkos::parallel_for(
+        "spoutflow::sort::permute", Kokkos::RangePolicy<Exec>(0, n_), KOKKOS_LAMBDA(const std::size_t i) { tmp(i) = v(perm(i)); });
+    Kokkos::deep_copy(v, tmp);
+  }
+
+  template <class Real>
+  void fill_keys(const ParticleStore<Real, Mem>& p) const {
+    const KeyView key = key_;
+    const SortGrid g = grid_;
+    const auto x = p.x, y = p.y, z = p.z;
+    const auto id = p.id;
+    const std::uint64_t nn = n_;
+    Kokkos::parallel_for(
+        "spoutflow::sort::key", Kokkos::RangePolicy<Exec>(0, n_), KOKKOS_LAMBDA(const std::size_t i) {
+          const int ci = sort_detail::cell_coord((double(x(i)) - g.x0) * g.inv_h, g.nx);
+          const int cj = sort_detail::cell_coord((double(y(i)) - g.y0) * g.inv_h, g.ny);
+          const int ck = sort_detail::cell_coord((double(z(i)) - g.z0) * g.inv_h, g.nz);
+          const std::uint64_t cell =
+              std::uint64_t(ci) + std::uint64_t(g.nx) * (std::uint64_t(cj) + std::uint64_t(g.ny) * std::uint64_t(ck));
+          key(i) = cell * nn + id(i);
+        });
+  }
+
+ private:
+  std::size_t n_;
+  SortGrid grid_;
+  KeyView key_;
+  Kokkos::View<std::uint64_t*, Mem> scratch_;
+  Sorter sorter_;
+};
 
 }  // namespace spoutflow

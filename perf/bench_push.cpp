@@ -1,14 +1,19 @@
 // bench_push.cpp: particle-steps per second of the complete push of the flagship scene
 // (gas sampling, drag, gravity, integration, wall impacts, statistics sampling), through the
-// same run_scene() users call. Two tables: 1e5..1e7 particles in float and double; then each
-// wall-impact model at a fixed N, its cost relative to fixed coefficients.
-// A third table: the cost of the run statistics (kernels/run_statistics.hpp) at --models-n
-// particles, all off vs tracking only vs tracking and profiles, the three interleaved per rep.
-//   spoutflow_bench_push [SCENE] [--max-n N] [--reps R] [--models-n N] [--models-time T] [--stats-only]
+// same run_scene() users call. Tables (--tables, default all):
+//   scaling  10^4..--max-n particles in float and double, the same --steps steps of the bed for
+//            every N (repeated until ~2e7 particle-steps), against the STREAM-triad roofline;
+//   models   each wall-impact model at --models-n, its cost relative to fixed coefficients;
+//   stats    the cost of the run statistics, all off vs tracking vs tracking and profiles;
+//   sort     the lattice flagship (scenes/wurster.toml, its field solved once) with particle
+//            sorting by gas cell off and every K steps, at 24 and 48 lattice cells across.
+//   spoutflow_bench_push [SCENE] [--max-n N] [--steps S] [--reps R] [--models-n N] [--models-time T]
+//                        [--tables scaling,models,stats,sort] [--sort-n N] [--lattice-scene FILE]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -17,25 +22,114 @@
 #include "scene.hpp"
 #include "simulation.hpp"
 
+namespace {
+
+// Particle sorting on the lattice flagship. The gas is solved once per lattice and read back
+// from its gas_field.h5 by every timed run; at 48 cells the spin-up is shortened (0.01 s): the
+// gather cost does not depend on how converged the field is, and a sorted run follows exactly
+// the same trajectories as an unsorted one (tests/test_particle_sort.cpp), so the runs of a
+// lattice do the same work and differ only in memory order. Configurations are interleaved.
+void sort_table(const std::string& scene_path, long long n, int reps) {
+  namespace fs = std::filesystem;
+  const spoutflow::Scene base = spoutflow::load_scene(scene_path);
+  std::printf("\n# particle sorting by gas cell (run.sort_interval): %s, %lld particles, 0.05 s warm-up then 0.05 s "
+              "timed, median of %d\n",
+              scene_path.c_str(), n, reps);
+  if (base.gas != spoutflow::GasKind::lattice) {
+    std::printf("# %s has no lattice gas: the sort has no gather to speed up; table not run\n", scene_path.c_str());
+    return;
+  }
+  std::printf("| %12s | %12s | %11s | %10s | %16s | %12s | %10s |\n", "cells across", "lattice", "sampler MiB",
+              "sort every", "particle-steps/s", "vs unsorted", "sort share");
+  std::printf("|-------------:|-------------:|------------:|-----------:|-----------------:|-------------:|-----------:|\n");
+  const long long intervals[] = {0, 10, 50};
+  for (const int cells : {int(base.lattice.cells_across), 2 * int(base.lattice.cells_across)}) {
+    spoutflow::Scene field = base;
+    field.lattice.cells_across = cells;
+    if (cells != int(base.lattice.cells_across)) {
+      field.lattice.spinup_time = 0.01;
+      field.lattice.average_time = 0.0025;
+    }
+    const fs::path dir = fs::temp_directory_path() / ("spoutflow_bench_sort_" + std::to_string(cells));
+    field.output_dir = dir.string();
+    field.count = 1000;
+    field.steps = 1;
+    field.warmup = 0.0;
+    field.snapshot_interval = 0.0;
+    field.checkpoint = spoutflow::CheckpointWhen::none;
+    spoutflow::RunOptions fo;
+    fo.quiet = true;
+    fo.write_outputs = true;
+    const spoutflow::GasReport g = spoutflow::run_scene(field, fo).gas_report;
+    std::vector<double> rates[3], shares[3];
+    for (int r = 0; r < reps; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        spoutflow::Scene s = base;
+        s.lattice.cells_across = cells;
+        s.lattice.spinup_time = field.lattice.spinup_time;
+        s.lattice.average_time = field.lattice.average_time;
+        s.lattice.field_file = (dir / "gas_field.h5").string();
+        s.count = n;
+        s.steps = 0;
+        s.duration = 0.1;
+        s.warmup = 0.05;
+        s.sort_interval = intervals[c];
+        spoutflow::RunOptions o;
+        o.quiet = true;
+        const auto res = spoutflow::run_scene(s, o);
+        rates[c].push_back(res.measured_rate);
+        shares[c].push_back(res.sort_seconds / res.wall_seconds);
+      }
+    }
+    double unsorted = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      std::sort(rates[c].begin(), rates[c].end());
+      std::sort(shares[c].begin(), shares[c].end());
+      const double med = rates[c][rates[c].size() / 2];
+      if (c == 0) unsorted = med;
+      char every[32];
+      std::snprintf(every, sizeof every, intervals[c] > 0 ? "%lld steps" : "never", intervals[c]);
+      std::printf("| %12d | %4dx%3dx%3d | %11.1f | %10s | %16.4g | %11.3fx | %9.1f%% |\n", cells, g.nx, g.ny, g.nz,
+                  double(g.nx) * g.ny * g.nz * 3 * sizeof(double) / 1048576.0, every, med, med / unsorted,
+                  100.0 * shares[c][shares[c].size() / 2]);
+      std::fflush(stdout);
+    }
+    fs::remove_all(dir);
+  }
+  std::printf("(vs unsorted: speed relative to the same runs without sorting, > 1 is faster; sort share: wall-clock share "
+              "of the sorts; the sampler is the gas copy the particles gather from)\n");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   std::string scene_path = "scenes/wurster_analytic.toml";   // the push alone: no lattice spin-up per run
   long long max_n = 10000000;
   int reps = 3;
   long long models_n = 100000;
   double models_time = 0.3;   // s simulated: particles circulate, so the wall mix is the flagship's
-  bool stats_only = false;
+  long long scaling_steps = 20;
+  long long sort_n = 1000000;
+  std::string lattice_scene = "scenes/wurster.toml";
+  std::string tables = "scaling,models,stats,sort";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--max-n") && i + 1 < argc) max_n = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--models-n") && i + 1 < argc) models_n = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--models-time") && i + 1 < argc) models_time = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--stats-only")) stats_only = true;
+    else if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) scaling_steps = std::max(1LL, std::atoll(argv[++i]));
+    else if (!std::strcmp(argv[i], "--tables") && i + 1 < argc) tables = argv[++i];
+    else if (!std::strcmp(argv[i], "--sort-n") && i + 1 < argc) sort_n = std::atoll(argv[++i]);
+    else if (!std::strcmp(argv[i], "--lattice-scene") && i + 1 < argc) lattice_scene = argv[++i];
     else if (argv[i][0] != '-') scene_path = argv[i];
     else if (std::strncmp(argv[i], "--kokkos", 8) != 0) {
-      std::fprintf(stderr, "usage: spoutflow_bench_push [SCENE] [--max-n N] [--reps R] [--models-n N] [--models-time T] [--stats-only] [--kokkos-...]\n");
+      std::fprintf(stderr, "usage: spoutflow_bench_push [SCENE] [--max-n N] [--steps S] [--reps R] [--models-n N] "
+                           "[--models-time T] [--tables scaling,models,stats,sort] [--sort-n N] [--lattice-scene FILE] "
+                           "[--kokkos-...]\n");
       return 2;
     }
   }
+  auto want = [&tables](const char* t) { return ("," + tables + ",").find("," + std::string(t) + ",") != std::string::npos; };
   std::vector<std::string> kokkos_args;
   for (int i = 1; i < argc; ++i)
     if (std::strncmp(argv[i], "--kokkos", 8) == 0) kokkos_args.push_back(argv[i]);
@@ -44,7 +138,10 @@ int main(int argc, char** argv) {
     spoutflow::Scene base = spoutflow::load_scene(scene_path);
     std::printf("# spoutflow push benchmark: %s, backend %s x %d, dt = %g s, median of %d\n", scene_path.c_str(),
                 Kokkos::DefaultExecutionSpace::name(), spoutflow::compat::concurrency(), base.dt, reps);
-    std::printf("# particles start at rest in the annulus bed (the scene's injection, not timed); statistics sampling included\n");
+    if (want("scaling")) {
+    std::printf("# scaling: particles start at rest in the annulus bed (the scene's injection, not timed); the same %lld steps\n"
+                "# of the falling bed for every N, repeated until ~2e7 particle-steps (median); statistics sampling included\n",
+                scaling_steps);
     // Roofline: the bytes one particle-step must move to and from memory, counted from the
     // layout (particle_store.hpp, run_statistics.hpp): read x, y, z, vx, vy, vz, d (7 reals),
     // status (1 B), the clearance bound (4 B) and the two tracking steps (8 B); write back the
@@ -52,38 +149,39 @@ int main(int argc, char** argv) {
     // or a lattice of ~1-2 MB that stays in cache); impacts are rare.
     const double bw = spoutflow::stream_triad_bandwidth();
     std::printf("# STREAM triad (same threads): %.1f GB/s; roofline = bandwidth / bytes per particle-step\n", bw * 1e-9);
-    std::printf("| %10s | %9s | %6s | %16s | %12s | %12s | %10s | %10s | %14s | %9s |\n", "particles", "precision", "steps",
-                "particle-steps/s", "ns/p-step", "B/particle", "MiB", "B/p-step", "roofline p-s/s", "fraction");
-    std::printf("|-----------:|----------:|-------:|-----------------:|-------------:|-------------:|-----------:|-----------:|---------------:|----------:|\n");
-    for (long long n = 10000; n <= max_n && !stats_only; n *= 10) {
+    std::printf("| %10s | %9s | %6s | %4s | %16s | %12s | %12s | %10s | %10s | %14s | %9s |\n", "particles", "precision",
+                "steps", "reps", "particle-steps/s", "ns/p-step", "B/particle", "MiB", "B/p-step", "roofline p-s/s", "fraction");
+    std::printf("|-----------:|----------:|-------:|-----:|-----------------:|-------------:|-------------:|-----------:|-----------:|---------------:|----------:|\n");
+    for (long long n = 10000; n <= max_n; n *= 10) {
       for (const auto prec : {spoutflow::Precision::float32, spoutflow::Precision::float64}) {
         spoutflow::Scene s = base;
         s.count = n;
         s.precision = prec;
-        // about 2e7 particle-steps per measurement
-        s.steps = std::max<long long>(5, 20000000LL / n);
+        s.steps = scaling_steps;
         s.warmup = 0.0;
+        const int nrep = int(std::min<long long>(200, std::max<long long>(reps, 20000000LL / (n * scaling_steps))));
         spoutflow::RunOptions o;
         o.quiet = true;
         std::vector<double> rates;
         std::uint64_t bpp = 0;
-        for (int r = 0; r < reps; ++r) {
+        for (int r = 0; r < nrep; ++r) {
           const auto res = spoutflow::run_scene(s, o);
-          rates.push_back(res.particle_steps_per_second);
+          rates.push_back(res.measured_rate);
           bpp = res.bytes_per_particle;
         }
         std::sort(rates.begin(), rates.end());
         const double med = rates[rates.size() / 2];
         const double real = prec == spoutflow::Precision::float32 ? 4.0 : 8.0;
         const double bstep = 13.0 * real + 25.0;
-        std::printf("| %10lld | %9s | %6lld | %16.4g | %12.2f | %12llu | %10.1f | %10.0f | %14.4g | %8.1f%% |\n", n,
-                    spoutflow::to_string(prec), (long long)s.steps, med, 1e9 / med, (unsigned long long)bpp,
+        std::printf("| %10lld | %9s | %6lld | %4d | %16.4g | %12.2f | %12llu | %10.1f | %10.0f | %14.4g | %8.1f%% |\n", n,
+                    spoutflow::to_string(prec), (long long)s.steps, nrep, med, 1e9 / med, (unsigned long long)bpp,
                     double(bpp) * double(n) / 1048576.0, bstep, bw / bstep, 100.0 * med / (bw / bstep));
         std::fflush(stdout);
       }
     }
+    }
 
-    if (!stats_only) {
+    if (want("models")) {
     std::printf("\n# wall-impact models: %lld particles, %.3g s simulated from the bed start, median of %d\n", models_n,
                 models_time, reps);
     std::printf("| %-17s | %9s | %16s | %14s | %12s | %12s |\n", "wall model", "precision", "particle-steps/s",
@@ -122,6 +220,7 @@ int main(int argc, char** argv) {
 
     // The statistics: the same runs with [statistics] switched off and on, interleaved so that
     // a noisy machine affects each configuration alike.
+    if (want("stats")) {
     std::printf("\n# run statistics: %lld particles, %.3g s simulated, sample_interval %g s, median of %d (interleaved)\n",
                 models_n, models_time, base.sample_interval, reps);
     std::printf("| %-22s | %16s | %14s | %16s | %12s |\n", "statistics", "particle-steps/s", "cost vs off",
@@ -157,6 +256,9 @@ int main(int argc, char** argv) {
                   100.0 * shares[c][shares[c].size() / 2], (unsigned long long)bpp[c]);
     }
     std::printf("(stats share: wall-clock share of all statistics kernels, the existing per-zone sampling included)\n");
+    }
+
+    if (want("sort")) sort_table(lattice_scene, sort_n, reps);
   }
   return 0;
 }

@@ -988,6 +988,17 @@ void check_across_keys(const Scene& s, const Report& report) {
     rule.require(s.warmup < s.duration, {"run.warmup", "run.duration"}, "warmup must be < duration");
   }
   rule.require(s.sample_interval >= s.dt, {"run.sample_interval", "run.dt"}, "sample_interval must be >= dt");
+  if (s.sort_interval > 0) {
+    // Kokkos::BinSort counts in int, and the sort key cell * count + id must stay exact in a
+    // double (particle_sort.hpp); the sort grid is the lattice's, cells_across + 2 wide.
+    const double across = double(s.lattice.cells_across) + 2.0;
+    const double cells = across * across * (std::ceil(g.vessel_height / (g.vessel_diameter / double(s.lattice.cells_across))) + 2.0);
+    rule.require(s.count < 2147483647ll, {"run.sort_interval", "particles.count"},
+                 "sorting handles at most 2147483646 particles: set sort_interval = 0 for more");
+    rule.require(cells * double(s.count) < 9.0e15, {"run.sort_interval", "particles.count", "lattice.cells_across"},
+                 "sort keys (cells x particles = " + number(cells * double(s.count)) +
+                     ") must stay below 9e15: fewer lattice cells or particles, or sort_interval = 0");
+  }
 
   // [geometry] sdf, [lattice]
   if (s.sdf == SdfKind::baked)

@@ -155,10 +155,12 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   const LatticeBox sort_box = LatticeBox::around(s.geometry, s.geometry.vessel_diameter / double(s.lattice.cells_across));
   const SortGrid sort_grid{sort_box.origin[0], sort_box.origin[1], sort_box.origin[2], 1.0 / sort_box.dx,
                            sort_box.n[0], sort_box.n[1], sort_box.n[2]};
-  auto sort_tracking = [&st](const auto& sorter) {
+  std::optional<ParticleSorter<Exec>> sorter;
+  if (s.sort_interval > 0) sorter.emplace(p.size(), sort_grid);
+  auto sort_tracking = [&st](const auto& permute) {
     if (st.pass_start.extent(0) == 0) return;   // tracking off
-    sorter.sort(st.pass_start);
-    sorter.sort(st.last_entry);
+    permute(st.pass_start);
+    permute(st.last_entry);
   };
 
   RunResult res;
@@ -176,9 +178,9 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
       measure_start = timer.seconds();
     }
     // On the global step count, so that a restarted run sorts where the whole run would.
-    if (s.sort_interval > 0 && (step - 1) % s.sort_interval == 0) {
+    if (sorter && (step - 1) % s.sort_interval == 0) {
       const double t_sort = timer.seconds();
-      sort_particles(exec, p, sort_grid, sort_tracking);
+      sorter->sort(p, sort_tracking);
       Kokkos::fence();
       sort_seconds += timer.seconds() - t_sort;
     }

@@ -54,43 +54,56 @@ TEST_CASE("A particle sort is a permutation by cell, then id, of every per-parti
   std::vector<double> x0(n), y0(n), z0(n);
   for (std::size_t i = 0; i < n; ++i) { x0[p.id(i)] = p.x(i); y0[p.id(i)] = p.y(i); z0[p.id(i)] = p.z(i); }
 
+  ParticleSorter<Kokkos::DefaultHostExecutionSpace, Kokkos::HostSpace> sorter(n, g);
   auto sort_once = [&] {
-    sort_particles(Kokkos::DefaultHostExecutionSpace(), p, g, [&tracking](const auto& sorter) { sorter.sort(tracking); });
+    sorter.sort(p, [&tracking](const auto& permute) { permute(tracking); });
     Kokkos::fence();
   };
-  sort_once();
-  std::vector<std::uint32_t> seen(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t k = p.id(i);
-    REQUIRE(k < n);
-    seen[k] += 1;
-    CHECK(p.x(i) == x0[k]);
-    CHECK(p.y(i) == y0[k]);
-    CHECK(p.z(i) == z0[k]);
-    CHECK(p.vx(i) == 0.5 * k);
-    CHECK(p.vy(i) == -1.5 * k);
-    CHECK(p.vz(i) == 2.0 + k);
-    CHECK(p.d(i) == 1e-4 * (1 + k % 5));
-    CHECK(p.wx(i) == 3.0 * k);
-    CHECK(p.wy(i) == 4.0 * k);
-    CHECK(p.wz(i) == 5.0 * k);
-    CHECK(p.impacts(i) == 7 * k);
-    CHECK(unsigned(p.status(i)) == k % 3);
-    CHECK(unsigned(p.last_wall(i)) == k % 6);
-    CHECK(p.clearance(i) == 1e-3f * float(k));
-    CHECK(tracking(i) == 3 * std::int32_t(k) - 5);
-    if (i > 0) {   // cell order (the key), then id within a cell
-      const std::uint64_t a = cell_of(g, p.x(i - 1), p.y(i - 1), p.z(i - 1)), b = cell_of(g, p.x(i), p.y(i), p.z(i));
-      CHECK((a < b || (a == b && p.id(i - 1) < p.id(i))));
+  auto check_sorted = [&] {
+    std::vector<std::uint32_t> seen(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t k = p.id(i);
+      REQUIRE(k < n);
+      seen[k] += 1;
+      CHECK(p.x(i) == x0[k]);
+      CHECK(p.y(i) == y0[k]);
+      CHECK(p.z(i) == z0[k]);
+      CHECK(p.vx(i) == 0.5 * k);
+      CHECK(p.vy(i) == -1.5 * k);
+      CHECK(p.vz(i) == 2.0 + k);
+      CHECK(p.d(i) == 1e-4 * (1 + k % 5));
+      CHECK(p.wx(i) == 3.0 * k);
+      CHECK(p.wy(i) == 4.0 * k);
+      CHECK(p.wz(i) == 5.0 * k);
+      CHECK(p.impacts(i) == 7 * k);
+      CHECK(unsigned(p.status(i)) == k % 3);
+      CHECK(unsigned(p.last_wall(i)) == k % 6);
+      CHECK(p.clearance(i) == 1e-3f * float(k));
+      CHECK(tracking(i) == 3 * std::int32_t(k) - 5);
+      if (i > 0) {   // cell order (the key), then id within a cell
+        const std::uint64_t a = cell_of(g, p.x(i - 1), p.y(i - 1), p.z(i - 1)), b = cell_of(g, p.x(i), p.y(i), p.z(i));
+        CHECK((a < b || (a == b && p.id(i - 1) < p.id(i))));
+      }
     }
-  }
-  CHECK(std::all_of(seen.begin(), seen.end(), [](std::uint32_t c) { return c == 1; }));
+    CHECK(std::all_of(seen.begin(), seen.end(), [](std::uint32_t c) { return c == 1; }));
+  };
+  sort_once();
+  check_sorted();
 
   // sorted input stays as it is
   std::vector<std::uint32_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = p.id(i);
   sort_once();
   for (std::size_t i = 0; i < n; ++i) CHECK(p.id(i) == order[i]);
+
+  // particles that moved are sorted again by the same sorter (its bin counts start from zero)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t k = p.id(i);
+    x0[k] = p.x(i) = k % 2 ? 0.13 - p.x(i) : p.x(i);
+    z0[k] = p.z(i) = p.z(i) + 0.01 * double(k % 7);
+  }
+  sort_once();
+  check_sorted();
 }
 
 namespace {

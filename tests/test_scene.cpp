@@ -337,6 +337,11 @@ TEST_CASE("bad scenes are rejected with file:line, key and what is allowed", "[s
         "must be < the simulated time steps * dt = 0.01 s"}},
       {"sample interval below dt", "[run]\ndt = 1e-3\nsample_interval = 1e-4\n",
        {"bad.toml:3:1: run.sample_interval = 0.0001, run.dt = 0.001: sample_interval must be >= dt"}},
+      {"negative sort interval", "[run]\nsort_interval = -5\n",
+       {"bad.toml:2:1: run.sort_interval = -5: must be >= 0 and <= 1000000000"}},
+      {"sorting more particles than BinSort counts", "[run]\nsort_interval = 10\n[particles]\ncount = 3000000000\n",
+       {"run.sort_interval = 10, particles.count = 3000000000",
+        "sorting handles at most 2147483646 particles: set sort_interval = 0 for more"}},
       {"tube wider than vessel", "[geometry]\nvessel_diameter = 0.15\ntube_inner_diameter = 0.15\n",
        {"bad.toml:3:1: geometry.tube_inner_diameter = 0.15, geometry.tube_wall_thickness = 0.003, "
         "geometry.vessel_diameter = 0.15",
