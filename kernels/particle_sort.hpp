@@ -62,9 +62,9 @@ class ParticleSorter {
   void sort(const ParticleStore<Real, Mem>& p, Extra&& extra) {
     if (n_ < 2) return;
     fill_keys(p);
-    // BinSort counts into its bin counts on top of what they hold, and 3.4 to 5.x zero them only
-    // between counting and binning, so a second create_permute_vector() would count twice:
-    // zero them here (the const View it hands out is that same non-const allocation).
+    // BinSort counts into its bin counts on top of what they hold, and zeroes them only between
+    // counting and binning (3.4 and 4.x read), so a second create_permute_vector() would count
+    // twice: zero them here (the const View it hands out is that same non-const allocation).
     const auto counts = sorter_.get_bin_count();
     const Kokkos::View<int*, Mem, Kokkos::MemoryTraits<Kokkos::Unmanaged>> c(const_cast<int*>(counts.data()),
                                                                              counts.extent(0));
