@@ -11,6 +11,8 @@
 #pragma once
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 #include "kokkos_compat.hpp"
 #include "particle_store.hpp"
@@ -60,6 +62,9 @@ class ParticleSorter {
   // extent p.size() that belongs to the particles (the statistics' tracking arrays).
   template <class Real, class Extra>
   void sort(const ParticleStore<Real, Mem>& p, Extra&& extra) {
+    if (p.size() != n_)
+      throw std::invalid_argument("ParticleSorter: built for " + std::to_string(n_) + " particles, given " +
+                                  std::to_string(p.size()));
     if (n_ < 2) return;
     fill_keys(p);
     // BinSort counts into its bin counts on top of what they hold, and zeroes them only between

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -130,6 +131,14 @@ int main(int argc, char** argv) {
     }
   }
   auto want = [&tables](const char* t) { return ("," + tables + ",").find("," + std::string(t) + ",") != std::string::npos; };
+  {
+    std::stringstream ss(tables);
+    for (std::string t; std::getline(ss, t, ',');)
+      if (t != "scaling" && t != "models" && t != "stats" && t != "sort") {
+        std::fprintf(stderr, "spoutflow_bench_push: --tables: unknown table \"%s\" (scaling, models, stats, sort)\n", t.c_str());
+        return 2;
+      }
+  }
   std::vector<std::string> kokkos_args;
   for (int i = 1; i < argc; ++i)
     if (std::strncmp(argv[i], "--kokkos", 8) == 0) kokkos_args.push_back(argv[i]);

@@ -1255,7 +1255,9 @@ std::string scene_state_text(const Scene& s) {
   for (const Section& sec : schema()) {
     if (sec.name == "output") continue;
     for (const Key& k : sec.keys) {
-      if (!k.load || (sec.name == "run" && (k.name == "duration" || k.name == "steps"))) continue;
+      // sort_interval only reorders the particles (particle_sort.hpp): a restart may change it
+      if (!k.load || (sec.name == "run" && (k.name == "duration" || k.name == "steps" || k.name == "sort_interval")))
+        continue;
       out += sec.name + "." + k.name + " = " + show(k.load(s), 17) + "\n";
     }
   }

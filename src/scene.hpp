@@ -154,8 +154,8 @@ Scene load_scene(const std::string& path);
 void validate_scene(const Scene& s);
 
 // Every key that changes what a run computes, one `table.key = value` line each, reals exact:
-// all keys but run.duration, run.steps and [output]. A checkpoint stores it to refuse a
-// restart under another scene.
+// all keys but run.duration, run.steps, run.sort_interval (it only reorders) and [output]. A
+// checkpoint stores it to refuse a restart under another scene.
 std::string scene_state_text(const Scene& s);
 
 const char* to_string(Precision);

@@ -64,6 +64,21 @@ void visit_state(Archive& ar, const ParticleStore<Real, Mem>& p, const RunStatis
   }
 }
 
+// Ids are 0..n-1, each once (injection.hpp); snapshots place particle i at row id(i) and the
+// sort keys on it, so a checkpoint whose ids are not that is refused, not trusted.
+template <class Real, class Mem>
+void require_id_permutation(const ParticleStore<Real, Mem>& p, const std::string& path) {
+  const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
+  std::vector<bool> seen(p.size(), false);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (id(i) >= p.size() || seen[id(i)])
+      throw IoError(path + ": particles/id holds " + std::to_string(id(i)) + " at row " + std::to_string(i) + ": the ids of " +
+                    std::to_string(p.size()) + " particles must be 0.." + std::to_string(p.size() - 1) +
+                    ", each once (a damaged or foreign checkpoint)");
+    seen[id(i)] = true;
+  }
+}
+
 template <class Real>
 const SpoutBed<Real>& analytic_of(const SpoutBed<Real>& b) { return b; }
 template <class Real>
@@ -110,6 +125,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   if (!opts.restart_from.empty()) {
     CheckpointReader in(opts.restart_from, state_text, SPOUTFLOW_VERSION);
     visit_state(in, p, st, done, earlier_seconds, lat);
+    require_id_permutation(p, opts.restart_from);
     if (done >= nsteps)
       throw SceneError(s.source + ": the checkpoint " + opts.restart_from + " is at step " + std::to_string(done) +
                        " (t = " + std::to_string(double(done) * s.dt) + " s) and the run ends at step " +
@@ -257,7 +273,9 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   res.sort_seconds = sort_seconds;
   res.measured_seconds = res.wall_seconds - measure_start;
   const std::int64_t measured_steps = nsteps - std::max(first - 1, warm_steps);
-  res.measured_rate = res.measured_seconds > 0 ? double(measured_steps) * double(s.count) / res.measured_seconds : 0.0;
+  res.measured_rate = measured_steps > 0 && res.measured_seconds > 0
+                          ? double(measured_steps) * double(s.count) / res.measured_seconds
+                          : 0.0;
   res.bytes_per_particle += RunStatistics<Mem>::bytes_per_particle(st.layout.tracking);
   const double measured = double(nsteps - warm_steps) * s.dt;
   collect_statistics(st, s.diameter, s.density, measured, res);

@@ -247,10 +247,11 @@ TEST_CASE("A checkpoint is refused for another scene, version or format, naming 
     const std::string m = message_of([&] { CheckpointReader r(path, scene_state_text(other), "1.2.3"); });
     CHECK(m.find("from another scene: particles.count = 2000 here, 100000 in the checkpoint") != std::string::npos);
   }
-  SECTION("only duration, steps and output may change") {
+  SECTION("only duration, steps, the sort interval and output may change") {
     Scene longer = s;
     longer.duration = 10.0;
     longer.steps = 5;
+    longer.sort_interval = 25;   // reorders the particles, changes nothing they do
     longer.output_dir = "elsewhere";
     CHECK_NOTHROW(CheckpointReader(path, scene_state_text(longer), "1.2.3"));
   }
