@@ -142,7 +142,7 @@ std::uint64_t particle_bytes(const Scene& s) {
   const bool spin = !all_walls_fixed(s) && wall_model_set<double>(s).any_rotation();   // as the run decides it
   const std::uint64_t per = s.precision == Precision::float32 ? ParticleStore<float>::bytes_per_particle(spin)
                                                               : ParticleStore<double>::bytes_per_particle(spin);
-  const std::uint64_t sort = s.sort_interval > 0 ? sort_bytes_per_particle : 0;   // held while a sort runs
+  const std::uint64_t sort = s.sort_interval > 0 ? sort_bytes_per_particle : 0;   // the sorter's buffers, for the run
   return (per + RunStatistics<Kokkos::HostSpace>::bytes_per_particle(s.statistics.tracking) + sort) *
          std::uint64_t(s.count);
 }
