@@ -22,9 +22,10 @@
 //                       rate: particles falling back from the fountain into the tube and blown out
 //                       again cross it repeatedly (in the flagship the gross up-flux is about twice
 //                       the net). In a steady state the net fluxes through both planes agree.
-//   Events are recorded only after the warm-up (steps > warm_steps); the tracking state runs from
-//   step 1, so a cycle that began during the warm-up and ends after it counts. Cycles longer than
-//   the measured time cannot be seen (censoring): the mean is that of the cycles completed.
+//   Events are recorded only after the warm-up (steps > warm_steps), but for the two counters of
+//   the run's time series (ev::series_*); the tracking state runs from step 1, so a cycle that
+//   began during the warm-up and ends after it counts. Cycles longer than the measured time
+//   cannot be seen (censoring): the mean is that of the cycles completed.
 //
 // Checkpointing: RunStatistics below holds the complete state, every member a Kokkos View
 // (device Views in the run's memory space, host Views in HostSpace); `layout` (host) holds the
@@ -69,7 +70,10 @@ constexpr int passes = entries + 3;                  // tube passes completed (l
 constexpr int pass_steps = entries + 4;              // sum of their lengths in steps
 constexpr int exits_top = entries + 5;               // passes that left through the top (into the fountain)
 constexpr int exits_bottom = entries + 6;            // passes that fell back down into the gap (or annulus)
-constexpr int size = entries + 7;
+// From step 1, the warm-up included, for the run's time series (src/zone_series.hpp):
+constexpr int series_entries = entries + 7;          // entries into the tube from below
+constexpr int series_down = entries + 8;             // tube -> gap/annulus (down through the bottom plane)
+constexpr int size = entries + 9;
 }  // namespace ev
 
 // Rows of the height profile.
@@ -211,6 +215,7 @@ struct CirculationTracker {
     const std::int32_t s = pass_start(i);
     if (s >= 0) {   // in a pass: it ends when the particle leaves the tube zone
       if (zc == zone_tube) return;
+      if (zc != zone_fountain) add(ev::series_down, 1);
       if (record) {
         const std::int64_t n = now - s;
         add(ev::passes, 1);
@@ -225,9 +230,11 @@ struct CirculationTracker {
     const int zp = -1 - s;
     if (zc == zp) return;
     count(ev::transitions + zp * num_zones + zc);
+    if (zp == zone_tube && zc != zone_fountain) add(ev::series_down, 1);
     if (zc == zone_tube && (zp == zone_gap || zp == zone_annulus)) {
       const std::int32_t le = last_entry(i);
       count(ev::entries);
+      add(ev::series_entries, 1);
       if (record && le >= 0) {
         const std::int64_t n = now - le;
         add(ev::cycles, 1);

@@ -563,6 +563,8 @@ const std::vector<Section>& schema() {
                        real("cycle_time_max", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.cycle_time_max)),
                        integer("residence_time_bins", bins, SCENE_FIELD(statistics.residence_time_bins)),
                        real("residence_time_max", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.residence_time_max)),
+                       real("series_interval", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.series_interval)),
+                       real("precision", above(0.0).upto(1.0), "", SCENE_FIELD(statistics.precision)),
                    }});
     out.push_back({"output",
                    {
@@ -1000,6 +1002,21 @@ void check_across_keys(const Scene& s, const Report& report) {
                      ") must stay below 9e15: fewer lattice cells or particles, or sort_interval = 0");
   }
 
+  // [gas] The analytic field's tube plug flow (kernels/gas_analytic.hpp) must carry what enters
+  // under the tube, the nozzle jet and the fluidizing air between nozzle and tube radius, plus
+  // what the gap draws in from the annulus; with less, continuity turns the gap flow outward and
+  // no particle is carried into the tube. A prescribed gap_inflow sets that flow itself.
+  if (s.gas == GasKind::analytic && s.gap_inflow < 0.0 && g.nozzle_diameter <= g.tube_inner_diameter) {
+    const double ri = 0.5 * g.tube_inner_diameter, rn = 0.5 * g.nozzle_diameter;
+    const double under = (s.nozzle_velocity * rn * rn + s.annulus_velocity * (ri * ri - rn * rn)) / (ri * ri);
+    rule.require(s.spout_velocity > under,
+                 {"gas.spout_velocity", "gas.nozzle_velocity", "gas.annulus_velocity", "geometry.nozzle_diameter",
+                  "geometry.tube_inner_diameter"},
+                 "the tube carries less gas than the nozzle jet and the air under the tube bring in (" + number(under) +
+                     " m/s over the tube's cross-section): the gap flow would run outward and no particle enter the tube; "
+                     "need spout_velocity > " + number(under) + " m/s (or a prescribed gas.gap_inflow)");
+  }
+
   // [geometry] sdf, [lattice]
   if (s.sdf == SdfKind::baked)
     rule.require(s.sdf_cell <= 0.5 * g.tube_wall_thickness, {"geometry.sdf_cell", "geometry.tube_wall_thickness"},
@@ -1024,6 +1041,13 @@ void check_across_keys(const Scene& s, const Report& report) {
   rule.require(s.statistics.cycle_time_max > s.dt, {"statistics.cycle_time_max", "run.dt"}, "cycle_time_max must be > dt");
   rule.require(s.statistics.residence_time_max > s.dt, {"statistics.residence_time_max", "run.dt"},
                "residence_time_max must be > dt");
+  rule.require(s.statistics.series_interval >= s.sample_interval, {"statistics.series_interval", "run.sample_interval"},
+               "series_interval must be >= sample_interval (a row of the time series holds whole samples)");
+  {
+    const double rows = double(s.total_steps()) * s.dt / s.statistics.series_interval;
+    rule.require(rows <= 1e7, {"statistics.series_interval", "run.duration", "run.steps", "run.dt"},
+                 "the time series would hold " + number(rows) + " rows (88 B each), at most 1e7: a longer series_interval");
+  }
 
   // [geometry]
   const bool has_cone = g.cone_bottom_diameter > 0.0 && g.cone_height > 0.0;
@@ -1258,6 +1282,8 @@ std::string scene_state_text(const Scene& s) {
       // sort_interval only reorders the particles (particle_sort.hpp): a restart may change it
       if (!k.load || (sec.name == "run" && (k.name == "duration" || k.name == "steps" || k.name == "sort_interval")))
         continue;
+      // statistics.precision only sets when the summary warns
+      if (sec.name == "statistics" && k.name == "precision") continue;
       out += sec.name + "." + k.name + " = " + show(k.load(s), 17) + "\n";
     }
   }

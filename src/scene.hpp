@@ -79,6 +79,8 @@ struct StatisticsSpec {
   double cycle_time_max = 10.0;     // s
   int residence_time_bins = 100;    // residence-time histogram over [0, residence_time_max), plus one open bin
   double residence_time_max = 1.0;  // s
+  double series_interval = 0.01;    // s per row of the time series (src/zone_series.hpp), from the first step
+  double precision = 0.05;          // relative 95 % half-width of the steady means asked for (a warning above it)
 };
 
 struct Scene {
@@ -154,7 +156,8 @@ Scene load_scene(const std::string& path);
 void validate_scene(const Scene& s);
 
 // Every key that changes what a run computes, one `table.key = value` line each, reals exact:
-// all keys but run.duration, run.steps, run.sort_interval (it only reorders) and [output]. A
+// all keys but run.duration, run.steps, run.sort_interval (it only reorders), statistics.precision
+// (it only sets when the summary warns) and [output]. A
 // checkpoint stores it to refuse a restart under another scene.
 std::string scene_state_text(const Scene& s);
 

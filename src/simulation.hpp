@@ -83,6 +83,44 @@ struct GasReport {
   std::array<double, 4> zone_uz{};   // m/s, gas u_z averaged over the zone's volume
 };
 
+// One row of the run's time series (src/zone_series.hpp): [t0, t1) of simulated time.
+struct SeriesRow {
+  double t0 = 0.0, t1 = 0.0;              // s
+  std::int64_t samples = 0;               // sample instants in the row
+  std::array<std::int64_t, 4> count{};    // particle-samples per zone
+  std::array<double, 4> vz_sum{};         // sum of v_z over them, m/s
+  std::int64_t entries = 0, down = 0;     // tube entries from below, tube -> gap/annulus in the row
+};
+
+// One series' steady-state numbers: its MSER-5 truncation point, and the 95 % batch-means
+// interval of its mean over the measured window (src/steady_state.hpp).
+struct SteadySeries {
+  std::string name, label, unit;   // "tube_vz", "tube v_z", "m/s"
+  bool mser = false;             // one of the series the transient's end is the maximum over
+  double transient_end = 0.0;    // s, its MSER-5 truncation point
+  bool settled = true;           // the truncation point lies inside the searched first half
+  bool valid = false;            // enough rows in the window for an interval
+  double mean = 0.0, half_width = 0.0;
+  int batches = 0;
+  double lag1 = 0.0;             // lag-1 autocorrelation of the batch means
+  bool correlated = false;       // still significant: the interval is too narrow
+};
+
+// Where the start-up transient ends and how precise the measured window's means are.
+struct SteadyStateResult {
+  bool analysed = false;          // enough complete rows (20) for MSER-5
+  double row_interval = 0.0;      // s per row
+  std::size_t complete_rows = 0;
+  double transient_end = 0.0;     // s, max over the MSER series
+  bool settled = false;           // every MSER series settled within the run
+  double window_start = 0.0;      // s, the measured window (run.warmup)
+  double window_length = 0.0;     // s, its complete rows
+  double precision = 0.05;        // statistics.precision: relative 95 % half-width asked for
+  std::vector<SteadySeries> series;
+  std::vector<std::string> warnings;
+  std::vector<SeriesRow> rows;
+};
+
 struct RunResult {
   std::string scene, version, backend;
   int threads = 1;
@@ -109,6 +147,7 @@ struct RunResult {
   std::int64_t snapshots = 0;           // particle snapshots written by this run
   std::string checkpoint;               // checkpoint written at the end ("" if none)
   GasReport gas_report;                 // the lattice's numbers, and gas u_z per zone
+  SteadyStateResult steady;             // the time series and where its transient ends
 };
 
 struct RunOptions {

@@ -22,6 +22,7 @@
 #include "scene_setup.hpp"
 #include "snapshot.hpp"
 #include "wall_clearance.hpp"
+#include "zone_series.hpp"
 #include "zone_statistics.hpp"
 
 #ifndef SPOUTFLOW_VERSION
@@ -43,12 +44,13 @@ struct NoLattice {};
 // The whole state of a run, for checkpoints: saving and restoring both pass through here. The
 // particle RNG is counter-based (seed, id, step), so the step is its whole state.
 template <class Archive, class Real, class Mem, class Lattice>
-void visit_state(Archive& ar, const ParticleStore<Real, Mem>& p, const RunStatistics<Mem>& st, std::int64_t& step,
-                 double& wall_seconds, Lattice* lat) {
+void visit_state(Archive& ar, const ParticleStore<Real, Mem>& p, const RunStatistics<Mem>& st, const ZoneSeries& series,
+                 std::int64_t& step, double& wall_seconds, Lattice* lat) {
   ar.io_scalar("step", step);
   ar.io_scalar("wall_seconds", wall_seconds);
   p.for_each_view([&ar](const char* name, const auto& v) { ar.io(std::string("particles/") + name, v); });
   st.for_each_view([&ar](const auto& v) { ar.io("statistics/" + v.label(), v); });
+  series.io(ar, step);   // the rows so far: their number follows the step
   if constexpr (!std::is_same_v<Lattice, NoLattice>) {
     if (lat->solver) {   // a solved lattice (a field read from a file is re-read at restart)
       auto& sol = *lat->solver;
@@ -118,13 +120,14 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   ParticleStore<Real> p(std::size_t(s.count), rotation);
   // Every accumulator of the run, in one struct (kernels/run_statistics.hpp; a checkpoint saves it whole).
   const RunStatistics<Mem> st(statistics_layout(s), p.size(), tally::size);
+  const ZoneSeries series = zone_series_of(s);   // the time series from step 1 (zone_series.hpp)
   const std::int64_t nsteps = s.total_steps();
   const std::string state_text = scene_state_text(s);
   std::int64_t done = 0;            // last step done
   double earlier_seconds = 0.0;     // wall-clock of the earlier parts of a restarted run (information only)
   if (!opts.restart_from.empty()) {
     CheckpointReader in(opts.restart_from, state_text, SPOUTFLOW_VERSION);
-    visit_state(in, p, st, done, earlier_seconds, lat);
+    visit_state(in, p, st, series, done, earlier_seconds, lat);
     require_id_permutation(p, opts.restart_from);
     if (done >= nsteps)
       throw SceneError(s.source + ": the checkpoint " + opts.restart_from + " is at step " + std::to_string(done) +
@@ -156,6 +159,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   const std::int64_t snap_every = opts.write_outputs ? cadence(s.snapshot_interval) : 0;
   const std::int64_t ckpt_every = opts.write_outputs ? cadence(s.checkpoint_interval) : 0;
   const SpoutBed<double> bed_host(s.geometry);
+  const ZoneHistogram<Mem> warm_hist("spoutflow::series::warm_hist", num_zones, zstat::vz_bins);
   std::optional<SnapshotSeries> snapshots;
   if (snap_every > 0) snapshots.emplace(s.output_dir, done);
   const std::string checkpoint_path = s.output_dir + "/checkpoint.h5";
@@ -163,7 +167,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   auto write_checkpoint = [&](std::int64_t step) {
     Kokkos::fence();
     CheckpointWriter out(checkpoint_path, state_text, SPOUTFLOW_VERSION);
-    visit_state(out, p, st, step, total_seconds, lat);
+    visit_state(out, p, st, series, step, total_seconds, lat);
     out.commit();
   };
 
@@ -220,11 +224,17 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
     for (int k = 0; k < tally::size; ++k) st.push_tally(k) += t.v[k];
     const double t0 = timer.seconds();
     if (measuring && (step - warm_steps) % every == 0) {
-      st.add_zone_sample(sample_zones(exec, p, zones, st.vz_hist));
+      const ZoneSample zsample = sample_zones(exec, p, zones, st.vz_hist);
+      st.add_zone_sample(zsample);
+      series.add_sample(step, zsample);
       sample_profiles(exec, p, zones, st);
       Kokkos::fence();
       st.samples(0) += 1;
     }
+    // The time series samples the warm-up on the same cadence (into a histogram of its own,
+    // unread) and takes the tube crossings at the end of each row.
+    if (!measuring && step % every == warm_steps % every) series.add_sample(step, sample_zones(exec, p, zones, warm_hist));
+    if (step % series.row_steps == 0 || step == nsteps) series.record_crossings(step, st.events);
     stats_seconds += timer.seconds() - t0;
     if (snap_every > 0 && (step % snap_every == 0 || step == nsteps)) {
       ParticleFrame f = particle_frame(p, bed_host, step, double(step) * s.dt);
@@ -279,6 +289,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   res.bytes_per_particle += RunStatistics<Mem>::bytes_per_particle(st.layout.tracking);
   const double measured = double(nsteps - warm_steps) * s.dt;
   collect_statistics(st, s.diameter, s.density, measured, res);
+  res.steady = analyse_series(series, nsteps, s.dt, warm_steps, s.statistics.precision, st.layout.tracking);
 
   const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.vz_hist);
   const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.impacts.data);

@@ -52,6 +52,74 @@ std::string int_list(const std::vector<std::int64_t>& v) {
   return out + "]";
 }
 
+// The steady-state analysis (src/zone_series.hpp) as a JSON object.
+std::string steady_state_json(const SteadyStateResult& st) {
+  std::ostringstream o;
+  o << "{\"method\": \"MSER-5 truncation (max over the series marked mser), 95 % batch-means intervals\", "
+    << "\"analysed\": " << (st.analysed ? "true" : "false") << ", \"series_interval_s\": " << num(st.row_interval)
+    << ", \"complete_rows\": " << st.complete_rows << ", \"transient_end_s\": " << num(st.transient_end)
+    << ", \"settled\": " << (st.settled ? "true" : "false") << ", \"measured_window_start_s\": " << num(st.window_start)
+    << ", \"measured_window_length_s\": " << num(st.window_length) << ", \"precision\": " << num(st.precision)
+    << ",\n    \"series\": {";
+  for (std::size_t k = 0; k < st.series.size(); ++k) {
+    const SteadySeries& x = st.series[k];
+    o << (k ? "," : "") << "\n      " << quoted(x.name) << ": {\"unit\": " << quoted(x.unit)
+      << ", \"mser\": " << (x.mser ? "true" : "false") << ", \"transient_end_s\": " << num(x.transient_end)
+      << ", \"settled\": " << (x.settled ? "true" : "false") << ", \"interval_valid\": " << (x.valid ? "true" : "false")
+      << ", \"mean\": " << num(x.mean) << ", \"half_width_95\": " << num(x.half_width) << ", \"batches\": " << x.batches
+      << ", \"batch_lag1\": " << num(x.lag1) << ", \"batches_correlated\": " << (x.correlated ? "true" : "false") << "}";
+  }
+  o << "},\n    \"warnings\": [";
+  for (std::size_t k = 0; k < st.warnings.size(); ++k) o << (k ? ", " : "") << quoted(st.warnings[k]);
+  o << "]}";
+  return o.str();
+}
+
+// timeseries.csv: one row per series_interval from t = 0, the warm-up included.
+std::string timeseries_csv(const SteadyStateResult& st) {
+  std::ostringstream o;
+  o << "t_start_s,t_end_s,samples";
+  for (int z = 0; z < num_zones; ++z) o << "," << zone_name(z) << "_share";
+  for (int z = 0; z < num_zones; ++z) o << "," << zone_name(z) << "_mean_vz_m_per_s";
+  o << ",tube_entries,bottom_plane_down,tube_entries_per_s,circulation_rate_particles_per_s\n";
+  for (const SeriesRow& row : st.rows) {
+    double all = 0.0;
+    for (auto c : row.count) all += double(c);
+    const double span = row.t1 - row.t0;
+    o << num(row.t0) << "," << num(row.t1) << "," << row.samples;
+    for (int z = 0; z < num_zones; ++z) o << "," << num(all > 0 ? double(row.count[z]) / all : 0.0);
+    for (int z = 0; z < num_zones; ++z) o << "," << num(row.count[z] > 0 ? row.vz_sum[z] / double(row.count[z]) : 0.0);
+    o << "," << row.entries << "," << row.down << "," << num(span > 0 ? double(row.entries) / span : 0.0) << ","
+      << num(span > 0 ? double(row.entries - row.down) / span : 0.0) << "\n";
+  }
+  return o.str();
+}
+
+// The summary's steady-state lines: where the transient ends, the window's intervals, warnings.
+void print_steady_state(const SteadyStateResult& st, std::ostream& os) {
+  char line[320];
+  std::string names;
+  for (const SteadySeries& x : st.series)
+    if (x.mser) names += (names.empty() ? "" : ", ") + x.label;
+  if (st.analysed) {
+    std::snprintf(line, sizeof line, "\nsteady state from t = %.3g s (MSER-5 on %s; rows of %.3g s)%s; measured window starts at %.3g s\n",
+                  st.transient_end, names.c_str(), st.row_interval, st.settled ? "" : " or later: not settled", st.window_start);
+    os << line;
+    std::snprintf(line, sizeof line, "  95 %% batch-means intervals of the measured window's means (%.3g s):\n", st.window_length);
+    os << line;
+    for (const SteadySeries& x : st.series) {
+      if (!x.valid) continue;
+      const bool share = x.unit.empty();
+      const double f = share ? 100.0 : 1.0;
+      std::snprintf(line, sizeof line, "    %-17s %+11.5g +- %-10.3g %-4s (%.2g %%, %d batches)\n", x.label.c_str(), f * x.mean,
+                    f * x.half_width, share ? "%" : x.unit.c_str(),
+                    x.mean != 0.0 ? 100.0 * x.half_width / std::fabs(x.mean) : 0.0, x.batches);
+      os << line;
+    }
+  }
+  for (const std::string& w : st.warnings) os << "WARNING: " << w << "\n";
+}
+
 }  // namespace
 
 std::string summary_json(const RunResult& r) {
@@ -123,6 +191,7 @@ std::string summary_json(const RunResult& r) {
   o << "  \"profiles\": {\"sampled\": " << (r.profiles.sampled ? "true" : "false") << ", \"height_bins\": " << r.profiles.height_bins
     << ", \"radius_bins\": " << r.profiles.radius_bins << ", \"radius_bands\": " << r.profiles.radius_bands
     << ", \"concentration_bins_r_z\": [" << r.profiles.conc_r_bins << ", " << r.profiles.conc_z_bins << "]},\n";
+  o << "  \"steady_state\": " << steady_state_json(r.steady) << ",\n";
   o << "  \"tables\": [\"zones.csv\", \"impacts.csv\"";
   for (const auto& t : statistics_tables(r)) o << ", " << quoted(t.first);
   o << "],\n";
@@ -248,6 +317,7 @@ std::vector<std::pair<std::string, std::string>> statistics_tables(const RunResu
       << num(cc.residence.median) << "," << cc.exits_top << "," << cc.exits_bottom << "\n";
     out.emplace_back("circulation.csv", o.str());
   }
+  if (!r.steady.rows.empty()) out.emplace_back("timeseries.csv", timeseries_csv(r.steady));
   return out;
 }
 
@@ -326,6 +396,7 @@ void print_summary(const RunResult& r, std::ostream& os) {
                   (long long)c.exits_bottom);
     os << line;
   }
+  print_steady_state(r.steady, os);
   std::snprintf(line, sizeof line, "\nfates: %lld active, %lld error   particles inside walls: %lld   truncated particle-steps: %lld\n",
                 (long long)r.active, (long long)r.errors, (long long)r.wall_violations, (long long)r.truncated_steps);
   os << line;

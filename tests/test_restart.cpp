@@ -103,6 +103,14 @@ TEST_CASE("A run split at a checkpoint equals the run in one piece, bit for bit"
     CHECK(one.zones[z].mean_e_n == two.zones[z].mean_e_n);
   }
   for (int w = 0; w < 6; ++w) CHECK(one.walls_by_id[w].angle_hist == two.walls_by_id[w].angle_hist);
+  // the time series (warm-up included) continues where the first half left it
+  REQUIRE(one.steady.rows.size() == two.steady.rows.size());
+  for (std::size_t k = 0; k < one.steady.rows.size(); ++k) {
+    CHECK(one.steady.rows[k].count == two.steady.rows[k].count);
+    CHECK(one.steady.rows[k].entries == two.steady.rows[k].entries);
+    CHECK(one.steady.rows[k].down == two.steady.rows[k].down);
+  }
+  CHECK(one.steady.transient_end == two.steady.transient_end);
   // the restarted run wrote two frames; its index holds the first half's two as well
   CHECK(two.snapshots == 2);
   std::ifstream xdmf(split + "/particles.xdmf");

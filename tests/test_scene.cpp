@@ -329,6 +329,17 @@ TEST_CASE("bad scenes are rejected with file:line, key and what is allowed", "[s
       {"annulus velocity too high", "[gas]\nannulus_velocity = 60\n",
        {"bad.toml:2:1: gas.annulus_velocity = 60: must be >= -50 and <= 50 (m/s)"}},
       {"negative gap inflow", "[gas]\ngap_inflow = -1\n", {"bad.toml:2:1: gas.gap_inflow = -1: must be >= 0 (m/s)"}},
+      // 30 m/s through a 30 mm nozzle and 0.5 m/s around it bring 11.12 m/s over the 50 mm tube
+      {"analytic tube flow below what enters under it", "[gas]\nspout_velocity = 10\n[geometry]\nnozzle_diameter = 0.03\n",
+       {"bad.toml:2:1: gas.spout_velocity = 10, gas.nozzle_velocity = 30, gas.annulus_velocity = 0.5, "
+        "geometry.nozzle_diameter = 0.03, geometry.tube_inner_diameter = 0.05",
+        "the gap flow would run outward", "need spout_velocity > 11.12 m/s (or a prescribed gas.gap_inflow)"}},
+      {"series interval below the sample interval", "[run]\nsample_interval = 0.01\n[statistics]\nseries_interval = 0.005\n",
+       {"bad.toml:4:1: statistics.series_interval = 0.005, run.sample_interval = 0.01",
+        "series_interval must be >= sample_interval"}},
+      {"precision 0", "[statistics]\nprecision = 0\n", {"bad.toml:2:1: statistics.precision = 0: must be > 0 and <= 1"}},
+      {"a time series too long", "[run]\nduration = 1e6\n[statistics]\nseries_interval = 0.01\ntracking = \"off\"\n",
+       {"statistics.series_interval = 0.01", "the time series would hold 1e+08 rows (88 B each), at most 1e7"}},
       {"empty output dir", "[output]\ndir = \"\"\n", {"bad.toml:2:1: output.dir = \"\": must be a non-empty string"}},
       {"warmup >= duration", "[run]\nduration = 0.5\nwarmup = 0.5\n",
        {"bad.toml:3:1: run.warmup = 0.5, run.duration = 0.5: warmup must be < duration"}},
@@ -412,6 +423,40 @@ TEST_CASE("bad scenes are rejected with file:line, key and what is allowed", "[s
     CHECK_FALSE(message.empty());
     for (const std::string& fragment : c.expected) CHECK_THAT(message, Contains(fragment));
   }
+}
+
+TEST_CASE("the analytic field's tube flow must exceed what continuity brings in under the tube", "[scene][gas]") {
+  const char* inconsistent = "[gas]\nspout_velocity = 10\n[geometry]\nnozzle_diameter = 0.03\n";
+  CHECK_FALSE(rejection(inconsistent).empty());
+  // Just above the 11.12 m/s, with a prescribed gap inflow, or for the lattice (it computes the
+  // tube's gas itself), the same keys are accepted.
+  CHECK(rejection("[gas]\nspout_velocity = 11.2\n[geometry]\nnozzle_diameter = 0.03\n").empty());
+  CHECK(rejection("[gas]\nspout_velocity = 10\ngap_inflow = 1\n[geometry]\nnozzle_diameter = 0.03\n").empty());
+  CHECK(rejection("[gas]\nmodel = \"lattice\"\nspout_velocity = 10\n[geometry]\nnozzle_diameter = 0.03\n").empty());
+  // The rule holds after overrides too.
+  Scene s = parse_scene("[gas]\nspout_velocity = 12\n[geometry]\nnozzle_diameter = 0.03\n", "x.toml");
+  s.spout_velocity = 11.0;
+  CHECK_THROWS_AS(validate_scene(s), SceneError);
+  // The repository's analytic scene is consistent.
+  const Scene a = load_scene(std::string(SPOUTFLOW_SOURCE_DIR) + "/scenes/wurster_analytic.toml");
+  CHECK(a.gas == GasKind::analytic);
+  CHECK(a.spout_velocity > 11.12);
+}
+
+TEST_CASE("the time-series keys: defaults, and precision leaves the checkpoint's scene alone", "[scene][statistics]") {
+  const Scene d = parse_scene("", "x.toml");
+  CHECK(d.statistics.series_interval == 0.01);
+  CHECK(d.statistics.precision == 0.05);
+  const Scene s = parse_scene("[statistics]\nseries_interval = 0.05\nprecision = 0.02\n", "x.toml");
+  CHECK(s.statistics.series_interval == 0.05);
+  CHECK(s.statistics.precision == 0.02);
+  // the series' rows are state (a restart must keep them), the precision only sets the warnings
+  CHECK(scene_state_text(s).find("statistics.series_interval = 0.05") != std::string::npos);
+  CHECK(scene_state_text(s).find("statistics.precision") == std::string::npos);
+  CHECK(scene_state_text(s) != scene_state_text(d));
+  Scene p = d;
+  p.statistics.precision = 0.5;
+  CHECK(scene_state_text(p) == scene_state_text(d));
 }
 
 TEST_CASE("a cross-key message points at the first key the file set", "[scene]") {
