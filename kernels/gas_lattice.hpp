@@ -4,8 +4,12 @@
 // interpolations chosen by a type: LatticeTrilinear and LatticeNearest.
 //
 // Walls: solid cells carry zero velocity in the copy, and the trilinear weights of solid (or
-// off-lattice) corners are dropped and the rest renormalised (zero if none), so no particle
-// reads a solid cell's content, whatever it holds. A point outside the lattice box gives zero.
+// off-lattice) corners, and of corners behind the draft-tube wall from the point
+// (lattice_stencil.hpp), are dropped and the rest renormalised, so no particle reads a solid
+// cell's content, whatever it holds, nor the gas on the other side of a wall thinner than a cell.
+// No usable corner (a point off the lattice, or within a small fraction of a cell of a curved
+// wall with every centre behind it): zero, the no-slip wall's own velocity. Nearest: the cell
+// containing the point, zero when it is solid or behind the wall.
 // Layout: the copy is (ncell, 3) LayoutRight, the three components of a cell adjacent: the
 // gather touches 8 cells, each one cache line, whereas the solver's LayoutLeft u would cost
 // three lines per corner.
@@ -14,6 +18,7 @@
 #include <type_traits>
 
 #include "lattice_d3q19.hpp"
+#include "lattice_stencil.hpp"
 #include "vec3.hpp"
 
 namespace spoutflow {
@@ -27,6 +32,7 @@ struct GasLattice {
   Kokkos::View<const std::uint8_t*, Mem> flags;                // LatticeFlag; 0 = solid
   LatticeDims dims;
   Real ox, oy, oz, inv_dx;
+  TubeOcclusion<Real> occ;                                     // walls thinner than a cell
 
   KOKKOS_INLINE_FUNCTION bool fluid(int i, int j, int k) const {
     return i >= 0 && j >= 0 && k >= 0 && i < dims.nx && j < dims.ny && k < dims.nz &&
@@ -44,6 +50,9 @@ struct GasLattice {
       const int i = kmath::min(int(sx), dims.nx - 1), j = kmath::min(int(sy), dims.ny - 1),
                 k = kmath::min(int(sz), dims.nz - 1);
       if (!fluid(i, j, k)) return zero;
+      if (occ.near(x) && occ.crosses(x, Vec3<Real>{(Real(i) + Real(0.5) - sx) * occ.dx, (Real(j) + Real(0.5) - sy) * occ.dx,
+                                                   (Real(k) + Real(0.5) - sz) * occ.dx}))
+        return zero;   // the cell's centre is behind the wall
       const int c = dims.index(i, j, k);
       return {vel(c, 0), vel(c, 1), vel(c, 2)};
     } else {
@@ -52,12 +61,13 @@ struct GasLattice {
       const int j0 = int(kmath::max(gy, Real(-1)) + Real(1)) - 1;
       const int k0 = int(kmath::max(gz, Real(-1)) + Real(1)) - 1;
       const Real tx = gx - Real(i0), ty = gy - Real(j0), tz = gz - Real(k0);
+      const unsigned use = stencil_corners(dims, flags, occ, x, i0, j0, k0, tx, ty, tz);
       Real wsum = Real(0);
       Vec3<Real> s = zero;
       for (int c8 = 0; c8 < 8; ++c8) {
         const int di = c8 & 1, dj = (c8 >> 1) & 1, dk = (c8 >> 2) & 1;
         const int i = i0 + di, j = j0 + dj, k = k0 + dk;
-        if (!fluid(i, j, k)) continue;   // solid / off-lattice corner: weight dropped, value never read
+        if (!(use & (1u << c8))) continue;   // solid, off-lattice or behind a wall: weight dropped, value never read
         const Real w = (di ? tx : Real(1) - tx) * (dj ? ty : Real(1) - ty) * (dk ? tz : Real(1) - tz);
         const int c = dims.index(i, j, k);
         s.x += w * vel(c, 0);
@@ -73,11 +83,14 @@ struct GasLattice {
 
 // Sampler from a lattice velocity field u (ncell, 3) in lattice units, e.g. solver.u or
 // solver.u_avg; velocity_to_physical = dx/dt (LatticeUnits). Solid cells are set to zero.
+// occ: the thin wall stencils must not reach across (TubeOcclusion::of(bed, dx)), or none.
 template <class Interp, class Real, class Exec, class Mem>
 GasLattice<Real, Interp, Mem> make_gas_lattice(const Exec& exec, const LatticeDims& dims, const double (&origin)[3],
                                                double dx, const Kokkos::View<std::uint8_t*, Mem>& flags,
-                                               const CellVectorView<Real, Mem>& u_lattice, double velocity_to_physical) {
+                                               const CellVectorView<Real, Mem>& u_lattice, double velocity_to_physical,
+                                               const TubeOcclusion<Real>& occ = TubeOcclusion<Real>::none()) {
   GasLattice<Real, Interp, Mem> g;
+  g.occ = occ;
   const int n = int(dims.ncell());
   g.vel = Kokkos::View<Real* [3], Kokkos::LayoutRight, Mem>("spoutflow::gas_lattice::vel", n);
   g.flags = flags;

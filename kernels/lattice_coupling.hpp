@@ -7,8 +7,10 @@
 // Units: a point force F (N) on a cell becomes the lattice force density
 // F dt^2 / (rho dx^4) (LatticeUnits::point_force_to_lattice()); the lattice momentum then grows
 // by exactly the deposited lattice force per step (Guo forcing), i.e. by F dt in SI.
-// Weights of solid or off-lattice corners are dropped and the rest renormalised, so the whole
-// force reaches the gas; a point with no fluid corner deposits nothing (and is counted).
+// Weights of solid or off-lattice corners, and of corners behind the draft-tube wall from the
+// point, are dropped and the rest renormalised — the corners the sampler reads the gas from
+// (stencil_corners, lattice_stencil.hpp) — so the whole force reaches the gas on the particle's
+// side of the wall; a point with no usable corner deposits nothing (and is counted in `lost`).
 // Fixed-point unit: `unit` lattice force units per count (default 2^-50 ~ 8.9e-16, range
 // +-8192 per cell); a deposit is exact to unit/2 per corner.
 #pragma once
@@ -16,6 +18,7 @@
 
 #include "int_sum_reducer.hpp"
 #include "lattice_d3q19.hpp"
+#include "lattice_stencil.hpp"
 #include "vec3.hpp"
 
 namespace spoutflow {
@@ -27,13 +30,9 @@ struct LatticeForceDeposit {
   Kokkos::View<std::int64_t*, Mem> lost;                       // (1) deposits with no fluid corner
   LatticeDims dims;
   Real ox, oy, oz, inv_dx;
-  double to_lattice;   // N -> lattice force
-  double unit;         // lattice force per count
-
-  KOKKOS_INLINE_FUNCTION bool fluid(int i, int j, int k) const {
-    return i >= 0 && j >= 0 && k >= 0 && i < dims.nx && j < dims.ny && k < dims.nz &&
-           flags(dims.index(i, j, k)) != lattice_solid;
-  }
+  TubeOcclusion<Real> occ;   // walls thinner than a cell
+  double to_lattice;         // N -> lattice force
+  double unit;               // lattice force per count
 
   // Device-callable: add point force F (N) at x (m).
   KOKKOS_INLINE_FUNCTION void deposit(const Vec3<Real>& x, const Vec3<Real>& F) const {
@@ -45,12 +44,13 @@ struct LatticeForceDeposit {
       return;
     }
     const int i0 = int(gx + Real(1)) - 1, j0 = int(gy + Real(1)) - 1, k0 = int(gz + Real(1)) - 1;
+    const unsigned use = stencil_corners(dims, flags, occ, x, i0, j0, k0, gx - Real(i0), gy - Real(j0), gz - Real(k0));
     const double tx = double(gx) - i0, ty = double(gy) - j0, tz = double(gz) - k0;
     double w[8];
     double wsum = 0.0;
     for (int c8 = 0; c8 < 8; ++c8) {
       const int di = c8 & 1, dj = (c8 >> 1) & 1, dk = (c8 >> 2) & 1;
-      w[c8] = fluid(i0 + di, j0 + dj, k0 + dk) ? (di ? tx : 1.0 - tx) * (dj ? ty : 1.0 - ty) * (dk ? tz : 1.0 - tz) : 0.0;
+      w[c8] = (use & (1u << c8)) ? (di ? tx : 1.0 - tx) * (dj ? ty : 1.0 - ty) * (dk ? tz : 1.0 - tz) : 0.0;
       wsum += w[c8];
     }
     if (!(wsum > 0.0)) {
@@ -71,8 +71,11 @@ struct LatticeForceDeposit {
 template <class Real, class Mem>
 LatticeForceDeposit<Real, Mem> make_force_deposit(const LatticeDims& dims, const double (&origin)[3], double dx,
                                                   const Kokkos::View<std::uint8_t*, Mem>& flags,
-                                                  double point_force_to_lattice, double unit = 0x1p-50) {
+                                                  double point_force_to_lattice,
+                                                  const TubeOcclusion<Real>& occ = TubeOcclusion<Real>::none(),
+                                                  double unit = 0x1p-50) {
   LatticeForceDeposit<Real, Mem> d;
+  d.occ = occ;
   d.acc = Kokkos::View<std::int64_t**, Kokkos::LayoutLeft, Mem>("spoutflow::lattice::force_fixed", dims.ncell(), 3);
   d.flags = flags;
   d.lost = Kokkos::View<std::int64_t*, Mem>("spoutflow::lattice::force_lost", 1);

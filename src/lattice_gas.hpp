@@ -99,11 +99,13 @@ SceneLattice<Real, Interp, Exec> make_scene_lattice(const Scene& s) {
   LatticeOptions opt;
   opt.interpolated_bounce_back = s.lattice.bounce_back == BounceBack::interpolated;
   L.solver.emplace(geom, L.setup.units, opt);
+  // the draft-tube wall is thinner than a cell: no stencil reaches across it (lattice_stencil.hpp)
+  const auto occ = TubeOcclusion<Real>::of(bed, geom.dx);
   L.gas = make_gas_lattice<Interp>(L.solver->exec(), geom.dims, geom.origin, geom.dx, geom.flags, L.solver->u,
-                                   L.setup.units.velocity_to_physical());
+                                   L.setup.units.velocity_to_physical(), occ);
   if (s.lattice.coupling == Coupling::two_way) {
     L.deposit.emplace(make_force_deposit<Real>(geom.dims, geom.origin, geom.dx, geom.flags,
-                                               L.setup.units.point_force_to_lattice()));
+                                               L.setup.units.point_force_to_lattice(), occ));
     L.solver->set_forcing(true);
   }
   GasReport& r = L.report;
