@@ -25,6 +25,12 @@
 //   inlet    - moving-wall bounce-back (Ladd 1994): f_q(x) = f*_i(x) + 6 w_q rho0 (c_q . u_w),
 //              rho0 = 1; u_w along +z: the nozzle velocity for r < r_nozzle, else the fluidizing
 //              superficial velocity (the distributor is the plane z = 0 midway between cells).
+//              A link injects exactly 6 w_q (c_q . u_w) lattice mass per step, so an inlet
+//              delivers the flow  Q = sum over its links of 6 w_q c_qz u dx^2  (a cell with all
+//              five upward links gives u dx^2): the nozzle's discrete area is that of the links
+//              whose wall point has r < r_nozzle, which differs from pi r_nozzle^2 (0.884 of it at
+//              4.8 cells across). With LatticeInlet::distributor_radius > 0 each inlet's velocity
+//              is scaled so that its Q equals velocity x nominal area (LatticeInletFlows).
 //   outlet   - anti-bounce-back pressure outlet (Krueger et al. 2017, §5.3.4):
 //              f_q(x) = -f*_i(x) + 2 w_q rho_w (1 + 9/2 (c_q . u_w)^2 - 3/2 u_w^2), rho_w = 1.
 //              Why: it is link-wise like the rest (same machinery, exact mass flux bookkeeping),
@@ -82,6 +88,18 @@ struct LatticeInlet {
   double nozzle_radius = 0.0;        // m, nozzle at x = y = 0 in the distributor
   double nozzle_velocity = 0.0;      // m/s, +z
   double fluidizing_velocity = 0.0;  // m/s, +z, the rest of the distributor
+  // m, the distributor disk's radius (the vessel bottom). > 0: the nozzle's and the
+  // distributor's velocities are scaled, each, so that the flow its links deliver equals the
+  // specified one, velocity x nominal area (pi r_nozzle^2; pi (R^2 - r_nozzle^2)). 0: as given.
+  double distributor_radius = 0.0;
+};
+
+// The inlets' volumetric flows (m^3/s): specified (velocity x nominal area; 0 when not
+// scaling), delivered (sum of 6 w_q c_qz u_w dx^2 over the inlet links as stored, after the
+// scaling) and the velocity scale applied.
+struct LatticeInletFlows {
+  double nozzle_specified = 0, nozzle_delivered = 0, nozzle_scale = 1;
+  double distributor_specified = 0, distributor_delivered = 0, distributor_scale = 1;
 };
 
 // Flags and wall links on the lattice. Shapes: flags (ncell); bnd_* (nb) or (nb, 19), indexed
@@ -100,6 +118,7 @@ struct LatticeGeometry {
   Kokkos::View<Real**, Kokkos::LayoutLeft, Mem> bnd_uw;            // c_q . u_wall, lattice units (inlet)
   int n_boundary = 0;
   long long n_fluid = 0, n_links[4] = {0, 0, 0, 0};                // links per LinkKind
+  LatticeInletFlows inflow;
   // Bytes of the boundary arrays (for the memory estimate).
   double link_bytes() const { return double(n_boundary) * (4.0 + d3q19::Q * (4.0 + 1.0 + 2.0 * sizeof(Real))); }
 };
@@ -133,6 +152,51 @@ KOKKOS_INLINE_FUNCTION bool trace_link(const Sdf& sdf, const Vec3<double>& x, co
     phi = pn;
   }
   return false;
+}
+
+// The inlet links' c_q . u_w (lattice units) into uw, and the flows (see LatticeInlet): first the
+// discrete areas a = sum of 6 w_q c_qz dx^2 per inlet (nozzle: nozzle(b, q) = 1), then the
+// velocity scale nominal / a, then the flow delivered by the values as stored (Real). Serial in
+// link order, so the sums are the same on any thread count.
+template <class KindView, class NozView, class UwView>
+LatticeInletFlows set_inlet_velocities(const LatticeInlet& in, double dx, double vel_to_lattice, const KindView& kind,
+                                       const NozView& nozzle, const UwView& uw) {
+  using Real = typename UwView::value_type;
+  const int nb = int(kind.extent(0));
+  double area[2] = {0.0, 0.0};   // distributor, nozzle
+  for (int b = 0; b < nb; ++b)
+    for (int q = 1; q < d3q19::Q; ++q)
+      if (kind(b, q) == link_inlet) area[nozzle(b, q)] += 6.0 * d3q19::w<double>(q) * d3q19::cz(q) * dx * dx;
+  LatticeInletFlows f;
+  const double pi = 3.14159265358979323846, rn = in.nozzle_radius, Rd = in.distributor_radius;
+  const double u[2] = {in.fluidizing_velocity, in.nozzle_velocity};
+  double scale[2] = {1.0, 1.0};
+  if (Rd > 0.0) {
+    const double nominal[2] = {pi * (Rd * Rd - rn * rn), pi * rn * rn};
+    const char* name[2] = {"distributor", "nozzle"};
+    for (int n = 0; n < 2; ++n) {
+      if (u[n] == 0.0) continue;
+      if (!(area[n] > 0.0))
+        throw LatticeSetupError(std::string("lattice setup: the ") + name[n] + " has no inlet link at dx = " +
+                                std::to_string(dx) + " m (its velocity would not reach the gas): refine the lattice");
+      scale[n] = nominal[n] / area[n];
+    }
+    f.distributor_specified = u[0] * nominal[0];
+    f.nozzle_specified = u[1] * nominal[1];
+  }
+  double delivered[2] = {0.0, 0.0};
+  for (int b = 0; b < nb; ++b)
+    for (int q = 1; q < d3q19::Q; ++q) {
+      if (kind(b, q) != link_inlet) continue;
+      const int n = nozzle(b, q);
+      uw(b, q) = Real(d3q19::cz(q) * u[n] * scale[n] * vel_to_lattice);
+      delivered[n] += 6.0 * d3q19::w<double>(q) * double(uw(b, q)) / vel_to_lattice * dx * dx;
+    }
+  f.distributor_delivered = delivered[0];
+  f.nozzle_delivered = delivered[1];
+  f.distributor_scale = scale[0];
+  f.nozzle_scale = scale[1];
+  return f;
 }
 }  // namespace lattice_detail
 
@@ -217,6 +281,7 @@ LatticeGeometry<Real, Mem> build_lattice_geometry(const Sdf& sdf, const LatticeB
   Kokkos::View<std::uint8_t**, Kokkos::LayoutLeft, HMem> hkind("spoutflow::lattice::bnd_kind_h", nb, d3q19::Q);
   Kokkos::View<Real**, Kokkos::LayoutLeft, HMem> hq("spoutflow::lattice::bnd_q_h", nb, d3q19::Q);
   Kokkos::View<Real**, Kokkos::LayoutLeft, HMem> huw("spoutflow::lattice::bnd_uw_h", nb, d3q19::Q);
+  Kokkos::View<std::uint8_t**, Kokkos::LayoutLeft, HMem> hnoz("spoutflow::lattice::bnd_nozzle_h", nb, d3q19::Q);
   const LatticeWallKinds kk = kinds;
   const LatticeInlet in = inlet;
   auto k_links = [=](const int b) {
@@ -252,14 +317,14 @@ LatticeGeometry<Real, Mem> build_lattice_geometry(const Sdf& sdf, const LatticeB
       if (hkind(b, q) == link_inlet) {
         const Vec3<double> p = x + d * qf;
         const double r = std::sqrt(p.x * p.x + p.y * p.y);
-        const double uz = (r < in.nozzle_radius ? in.nozzle_velocity : in.fluidizing_velocity) * vel_to_lattice;
-        huw(b, q) = Real(d3q19::cz(q) * uz);
+        hnoz(b, q) = r < in.nozzle_radius ? 1 : 0;
       }
     }
   };
   Kokkos::parallel_for("spoutflow::lattice::geometry_links", Kokkos::RangePolicy<Host>(0, nb), k_links);
   for (int b = 0; b < nb; ++b)
     for (int q = 1; q < d3q19::Q; ++q) ++g.n_links[hkind(b, q)];
+  g.inflow = lattice_detail::set_inlet_velocities(inlet, dx, vel_to_lattice, hkind, hnoz, huw);
 
   g.flags = Kokkos::View<std::uint8_t*, Mem>("spoutflow::lattice::flags", ncell);
   g.bnd_cell = Kokkos::View<int*, Mem>("spoutflow::lattice::bnd_cell", nb);

@@ -122,6 +122,12 @@ SceneLattice<Real, Interp, Exec> make_scene_lattice(const Scene& s) {
   r.mach = L.setup.units.mach;
   r.reynolds = L.setup.units.reynolds;
   r.substeps = L.setup.substeps;
+  r.nozzle_flow_specified = geom.inflow.nozzle_specified;
+  r.nozzle_flow_delivered = geom.inflow.nozzle_delivered;
+  r.nozzle_scale = geom.inflow.nozzle_scale;
+  r.distributor_flow_specified = geom.inflow.distributor_specified;
+  r.distributor_flow_delivered = geom.inflow.distributor_delivered;
+  r.distributor_scale = geom.inflow.distributor_scale;
   return L;
 }
 

@@ -202,6 +202,9 @@ SceneLatticeSetup scene_lattice_setup(const Scene& s) {
   out.inlet.nozzle_radius = 0.5 * s.geometry.nozzle_diameter;
   out.inlet.nozzle_velocity = s.nozzle_velocity;
   out.inlet.fluidizing_velocity = s.annulus_velocity;
+  // each inlet delivers its velocity x nominal area (the discrete areas differ; lattice_geometry.hpp)
+  const bool cone = s.geometry.cone_bottom_diameter > 0.0 && s.geometry.cone_height > 0.0;
+  out.inlet.distributor_radius = 0.5 * (cone ? s.geometry.cone_bottom_diameter : s.geometry.vessel_diameter);
   const double cells = double(out.box.n[0]) * out.box.n[1] * out.box.n[2];
   const double per_cell = (s.precision == Precision::float32 ? LatticeSolver<float>::bytes_per_cell() + 12.0
                                                              : LatticeSolver<double>::bytes_per_cell() + 24.0) +

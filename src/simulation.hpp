@@ -81,6 +81,10 @@ struct GasReport {
   double residual = 0, spinup_seconds = 0, mlups = 0;
   std::string field_from;            // the file a reused field came from
   std::array<double, 4> zone_uz{};   // m/s, gas u_z averaged over the zone's volume
+  // The inlets' flows, m^3/s: specified (velocity x nominal area), delivered by the lattice's
+  // inlet links, and the velocity scale that makes them equal (LatticeInletFlows).
+  double nozzle_flow_specified = 0, nozzle_flow_delivered = 0, nozzle_scale = 1;
+  double distributor_flow_specified = 0, distributor_flow_delivered = 0, distributor_scale = 1;
 };
 
 struct RunResult {

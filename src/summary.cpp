@@ -96,7 +96,11 @@ std::string summary_json(const RunResult& r) {
       << ", \"spinup_steps\": " << g.spinup_steps << ", \"average_steps\": " << g.average_steps
       << ", \"converged\": " << (g.converged ? "true" : "false") << ", \"residual\": " << num(g.residual)
       << ", \"spinup_wall_s\": " << num(g.spinup_seconds) << ", \"spinup_mlups\": " << num(g.mlups)
-      << ", \"field_file\": " << quoted(g.field_from) << "},\n";
+      << ", \"field_file\": " << quoted(g.field_from) << ",\n    \"inlet_flow_m3_per_s\": {\"nozzle_specified\": "
+      << num(g.nozzle_flow_specified) << ", \"nozzle_delivered\": " << num(g.nozzle_flow_delivered)
+      << ", \"nozzle_velocity_scale\": " << num(g.nozzle_scale) << ", \"distributor_specified\": "
+      << num(g.distributor_flow_specified) << ", \"distributor_delivered\": " << num(g.distributor_flow_delivered)
+      << ", \"distributor_velocity_scale\": " << num(g.distributor_scale) << "}},\n";
   }
   o << "  \"impact_histograms\": {\"angle_bin_deg\": " << num(istat::angle_bin_deg)
     << ", \"speed_bin_m_per_s\": " << num(istat::speed_bin) << ", \"last_speed_bin_open\": true},\n";
@@ -271,11 +275,17 @@ void print_summary(const RunResult& r, std::ostream& os) {
   if (g.lattice) {
     std::snprintf(line, sizeof line,
                   "gas: lattice %dx%dx%d (dx %.3g m, dt %.3g s, %d per particle step), %s, tau %.6f, Mach %.3g, "
-                  "nozzle Re %.3g\n     spin-up %lld steps%s in %.1f s (%.3g MLUPS)%s%s\n\n",
+                  "nozzle Re %.3g\n     spin-up %lld steps%s in %.1f s (%.3g MLUPS)%s%s\n",
                   g.nx, g.ny, g.nz, g.dx, g.dt, g.substeps, g.coupling.c_str(), g.tau, g.mach, g.reynolds,
                   (long long)g.spinup_steps, g.converged ? " (steady)" : "", g.spinup_seconds, g.mlups,
                   g.average_steps > 0 ? ", then averaged" : "",
                   g.field_from.empty() ? "" : (", field from " + g.field_from).c_str());
+    os << line;
+    std::snprintf(line, sizeof line,
+                  "     inflow: nozzle %.4g m^3/s (specified %.4g, velocity x %.4f), distributor %.4g m^3/s "
+                  "(specified %.4g, x %.4f)\n\n",
+                  g.nozzle_flow_delivered, g.nozzle_flow_specified, g.nozzle_scale, g.distributor_flow_delivered,
+                  g.distributor_flow_specified, g.distributor_scale);
     os << line;
   } else {
     os << "gas: " << r.gas << " field\n\n";

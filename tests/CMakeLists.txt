@@ -4,7 +4,7 @@ include(Catch)
 
 add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp test_impact_models.cpp
                test_wall_models_push.cpp test_io.cpp test_restart.cpp test_particle_sort.cpp test_sdf_grid.cpp test_statistics.cpp
-               test_lattice.cpp test_lattice_run.cpp)
+               test_lattice.cpp test_lattice_run.cpp test_lattice_walls.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if("CUDA" IN_LIST Kokkos_DEVICES)
