@@ -99,11 +99,13 @@ SceneLattice<Real, Interp, Exec> make_scene_lattice(const Scene& s) {
   LatticeOptions opt;
   opt.interpolated_bounce_back = s.lattice.bounce_back == BounceBack::interpolated;
   L.solver.emplace(geom, L.setup.units, opt);
+  // the draft-tube wall is thinner than a cell: no stencil reaches across it (lattice_stencil.hpp)
+  const auto occ = TubeOcclusion<Real>::of(bed, geom.dx);
   L.gas = make_gas_lattice<Interp>(L.solver->exec(), geom.dims, geom.origin, geom.dx, geom.flags, L.solver->u,
-                                   L.setup.units.velocity_to_physical());
+                                   L.setup.units.velocity_to_physical(), occ);
   if (s.lattice.coupling == Coupling::two_way) {
     L.deposit.emplace(make_force_deposit<Real>(geom.dims, geom.origin, geom.dx, geom.flags,
-                                               L.setup.units.point_force_to_lattice()));
+                                               L.setup.units.point_force_to_lattice(), occ));
     L.solver->set_forcing(true);
   }
   GasReport& r = L.report;
@@ -120,6 +122,12 @@ SceneLattice<Real, Interp, Exec> make_scene_lattice(const Scene& s) {
   r.mach = L.setup.units.mach;
   r.reynolds = L.setup.units.reynolds;
   r.substeps = L.setup.substeps;
+  r.nozzle_flow_specified = geom.inflow.nozzle_specified;
+  r.nozzle_flow_delivered = geom.inflow.nozzle_delivered;
+  r.nozzle_scale = geom.inflow.nozzle_scale;
+  r.distributor_flow_specified = geom.inflow.distributor_specified;
+  r.distributor_flow_delivered = geom.inflow.distributor_delivered;
+  r.distributor_scale = geom.inflow.distributor_scale;
   return L;
 }
 
