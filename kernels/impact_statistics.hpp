@@ -23,15 +23,26 @@ constexpr int rows = num_walls + num_zones;  // walls first, then the zone the i
 constexpr double unit = 1e-6;                // fixed-point resolution of the sums (m/s, rad, 1)
 }  // namespace istat
 
+// `measuring` false (a run's warm-up: measuring(false)) records nothing, so the tables hold the
+// measured window only, like the zone statistics; the push tally still counts every impact.
 template <class Mem>
 struct ImpactRecorder {
   Kokkos::View<std::int64_t**, Mem> data;   // (rows, fields)
+  bool on = true;
 
   ImpactRecorder() = default;
   explicit ImpactRecorder(const std::string& label) : data(label, istat::rows, istat::fields) {}
 
+  // This recorder (sharing its data), recording or not.
+  ImpactRecorder measuring(bool yes) const {
+    ImpactRecorder r = *this;
+    r.on = yes;
+    return r;
+  }
+
   template <class Real>
   KOKKOS_INLINE_FUNCTION void record(int wall, int zone, Real vn_abs, Real theta, Real en, Real et) const {
+    if (!on) return;
     const double deg = double(theta) * (180.0 / 3.14159265358979323846);
     int ab = int(deg / istat::angle_bin_deg);
     ab = ab < 0 ? 0 : (ab >= istat::angle_bins ? istat::angle_bins - 1 : ab);

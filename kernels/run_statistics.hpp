@@ -24,7 +24,11 @@
 //                       the net). In a steady state the net fluxes through both planes agree.
 //   Events are recorded only after the warm-up (steps > warm_steps); the tracking state runs from
 //   step 1, so a cycle that began during the warm-up and ends after it counts. Cycles longer than
-//   the measured time cannot be seen (censoring): the mean is that of the cycles completed.
+//   the measured time cannot complete in it (censoring): the mean of the cycles completed is low.
+//   The unbiased estimates (src/statistics_results.hpp) also use the cycles still open at the end
+//   (right-censored, ages from last_entry) and those open when the measured time began
+//   (left-truncated: record_open_cycles() bins their ages then into trunc_hist; they enter the
+//   risk set at that age, since the ones of that start that ended in the warm-up are not seen).
 //
 // Checkpointing: RunStatistics below holds the complete state, every member a Kokkos View
 // (device Views in the run's memory space, host Views in HostSpace); `layout` (host) holds the
@@ -87,11 +91,13 @@ struct RunStatistics {
   Kokkos::View<std::int32_t*, Mem> pass_start;   // >= 0: step of the entry that started the current tube pass;
                                                  // < 0: not in a pass, -1 - (zone after the previous step)
   Kokkos::View<std::int32_t*, Mem> last_entry;   // step of the last entry from below, -1 if none yet
+  Kokkos::View<std::int32_t*, Mem> passes;       // entries from below after the warm-up (passes per particle)
 
   // Per-step events (integer atomics, device).
   Kokkos::View<std::int64_t*, Mem> events;            // [ev::size], see namespace ev
   Kokkos::View<std::int64_t*, Mem> cycle_hist;        // [cycle_bins + 1], bin width cycle_max / cycle_bins, last open
   Kokkos::View<std::int64_t*, Mem> residence_hist;    // [residence_bins + 1], likewise
+  Kokkos::View<std::int64_t*, Mem> trunc_hist;        // [cycle_bins + 1]: ages of the cycles open at the end of the warm-up
 
   // Sampled every sample_interval after the warm-up.
   Kokkos::View<std::int64_t*, host> samples;          // [1]: samples taken
@@ -113,9 +119,11 @@ struct RunStatistics {
       : layout(l),
         pass_start("spoutflow::stats::pass_start", l.tracking ? particles : 0),
         last_entry("spoutflow::stats::last_entry", l.tracking ? particles : 0),
+        passes("spoutflow::stats::passes", l.tracking ? particles : 0),
         events("spoutflow::stats::events", ev::size),
         cycle_hist("spoutflow::stats::cycle_hist", l.cycle_bins + 1),
         residence_hist("spoutflow::stats::residence_hist", l.residence_bins + 1),
+        trunc_hist("spoutflow::stats::trunc_hist", l.cycle_bins + 1),
         samples("spoutflow::stats::samples", 1),
         zone_moments("spoutflow::stats::zone_moments", zstat::size, 2),
         vz_hist("spoutflow::stats::vz_hist", num_zones, zstat::vz_bins),
@@ -128,14 +136,14 @@ struct RunStatistics {
         push_tally("spoutflow::stats::push_tally", push_tally_size) {}
 
   // Bytes per particle the tracking arrays add.
-  static constexpr std::size_t bytes_per_particle(bool tracking) { return tracking ? 2 * sizeof(std::int32_t) : 0; }
+  static constexpr std::size_t bytes_per_particle(bool tracking) { return tracking ? 3 * sizeof(std::int32_t) : 0; }
 
   // Every View of the state, with its label, for a checkpoint writer: f(view) for each.
   template <class F>
   void for_each_view(F&& f) const {
     f(pass_start); f(last_entry); f(events); f(cycle_hist); f(residence_hist); f(samples); f(zone_moments);
     f(vz_hist); f(height_count); f(height_vz); f(radius_count); f(radius_vz); f(conc_count); f(impacts.data);
-    f(push_tally);
+    f(push_tally); f(passes); f(trunc_hist);
   }
 
   // Adds one sample_zones result to zone_moments (128-bit accumulation).
@@ -172,10 +180,11 @@ void init_tracking(const Exec& exec, const ParticleStore<Real, Mem>& p, const Sp
                    const RunStatistics<Mem>& st) {
   if (!st.layout.tracking) return;
   const auto x = p.x, y = p.y, z = p.z;
-  const auto pass_start = st.pass_start, last_entry = st.last_entry;
+  const auto pass_start = st.pass_start, last_entry = st.last_entry, passes = st.passes;
   auto kernel = KOKKOS_LAMBDA(const std::size_t i) {
     pass_start(i) = -1 - bed.zone(Vec3<Real>{x(i), y(i), z(i)});
     last_entry(i) = -1;
+    passes(i) = 0;
   };
   Kokkos::parallel_for("spoutflow::stats::init_tracking", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel);
 }
@@ -188,7 +197,7 @@ void init_tracking(const Exec& exec, const ParticleStore<Real, Mem>& p, const Sp
 // advances the state without counting.
 template <class Real, class Mem>
 struct CirculationTracker {
-  Kokkos::View<std::int32_t*, Mem> pass_start, last_entry;
+  Kokkos::View<std::int32_t*, Mem> pass_start, last_entry, passes;
   Kokkos::View<std::int64_t*, Mem> events, cycle_hist, residence_hist;
   SpoutBed<Real> bed;   // its zone() is the one every statistic uses
   double dt, cycle_max, residence_max;
@@ -228,6 +237,7 @@ struct CirculationTracker {
     if (zc == zone_tube && (zp == zone_gap || zp == zone_annulus)) {
       const std::int32_t le = last_entry(i);
       count(ev::entries);
+      if (record) passes(i) += 1;
       if (record && le >= 0) {
         const std::int64_t n = now - le;
         add(ev::cycles, 1);
@@ -250,6 +260,7 @@ CirculationTracker<Real, Mem> circulation_tracker(const RunStatistics<Mem>& st, 
   CirculationTracker<Real, Mem> t;
   t.pass_start = st.pass_start;
   t.last_entry = st.last_entry;
+  t.passes = st.passes;
   t.events = st.events;
   t.cycle_hist = st.cycle_hist;
   t.residence_hist = st.residence_hist;
@@ -277,6 +288,23 @@ void track_circulation(const Exec& exec, const ParticleStore<Real, Mem>& p, cons
     if (status(i) == status_active) track(i, Vec3<Real>{x(i), y(i), z(i)});
   };
   Kokkos::parallel_for("spoutflow::stats::track_circulation", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel);
+}
+
+// At the end of the warm-up (step `step`, the last one not recorded): bins the age of every
+// cycle open then (particles that entered before) into trunc_hist, the left truncation of the
+// cycle-time estimate. Integer atomics on whole-step ages: exact on any backend.
+template <class Exec, class Mem>
+void record_open_cycles(const Exec& exec, const RunStatistics<Mem>& st, std::int64_t step) {
+  if (!st.layout.tracking) return;
+  const auto last_entry = st.last_entry;
+  const auto hist = st.trunc_hist;
+  const double dt = st.layout.dt, max = st.layout.cycle_max;
+  const int bins = st.layout.cycle_bins;
+  auto kernel = KOKKOS_LAMBDA(const std::size_t i) {
+    const std::int32_t le = last_entry(i);
+    if (le >= 0) Kokkos::atomic_add(&hist(stats_detail::time_bin(step - le, dt, max, bins)), std::int64_t(1));
+  };
+  Kokkos::parallel_for("spoutflow::stats::record_open_cycles", Kokkos::RangePolicy<Exec>(exec, 0, last_entry.extent(0)), kernel);
 }
 
 // One sample of the v_z profiles and the concentration map. ScatterViews: thread-private copies

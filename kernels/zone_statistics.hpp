@@ -52,6 +52,20 @@ ZoneSample sample_zones(const Exec& exec, const ParticleStore<Real, Mem>& p, con
   return out;
 }
 
+// The bin the median of a binned distribution falls in (-1: empty); host side. A caller whose
+// end bins are open-ended checks it: a median there is only bounded by the bin's edge.
+inline int histogram_median_bin(const std::int64_t* bins, int n) {
+  std::int64_t total = 0;
+  for (int k = 0; k < n; ++k) total += bins[k];
+  if (total == 0) return -1;
+  std::int64_t below = 0;
+  for (int k = 0; k < n; ++k) {
+    if (2.0 * double(below + bins[k]) >= double(total)) return k;
+    below += bins[k];
+  }
+  return n - 1;
+}
+
 // Median of a binned distribution (bin centres, linear inside the median bin); host side.
 inline double histogram_median(const std::int64_t* bins, int n, double lo, double width) {
   std::int64_t total = 0;

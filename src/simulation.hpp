@@ -16,6 +16,7 @@ struct ZoneResult {
   double fraction = 0.0;        // mean fraction of the particles in the zone
   double mean_vz = 0.0;         // m/s
   double median_vz = 0.0;       // m/s, from 0.01 m/s bins
+  int median_vz_open = 0;       // -1 / +1: the median falls in the open bin below -10 / above +10 m/s (median_vz is that edge)
   double std_vz = 0.0;          // m/s
   std::int64_t impacts = 0;     // wall impacts that happened in the zone
   double mean_e_n = 0.0, mean_e_t = 0.0;   // coefficients applied at those impacts
@@ -27,7 +28,7 @@ struct WallResult {
   double mean_impact_speed = 0.0;   // mean |v_n| before impact, m/s
   double mean_angle_deg = 0.0;      // mean impact angle from the wall plane
   double mean_e_n = 0.0, mean_e_t = 0.0;   // coefficients applied (model output)
-  double impact_rate = 0.0;         // impacts per particle per second
+  double impact_rate = 0.0;         // impacts per particle per measured second (impacts after the warm-up only)
   std::vector<std::int64_t> angle_hist, speed_hist;   // bins: impact_statistics.hpp
 };
 
@@ -35,8 +36,25 @@ struct WallResult {
 struct TimeDistribution {
   std::int64_t count = 0;
   double mean = 0.0, median = 0.0;    // s; mean exact (step sums), median from the histogram
+  bool median_open = false;           // the median falls in the open last bin: median is its lower edge, a bound
   double bin_width = 0.0;             // s
   std::vector<std::int64_t> hist;     // bins of bin_width from 0; the last one open-ended
+};
+
+// The cycle time from every cycle seen, completed or still open at the end (statistics_results.hpp):
+// Little's law and a life-table (Kaplan-Meier) estimate on the cycle histogram's bins.
+struct CycleSurvival {
+  double little_mean = 0.0;           // s: tracked particles / entries per second (every particle is in a cycle)
+  double little_mean_entered = 0.0;   // s: the same with only the particles that entered at least once (a lower bound)
+  double median = 0.0;                // s, where S(t) = 1/2
+  bool median_open = false;           // S stays above 1/2 up to horizon: median is the horizon, a lower bound
+  double restricted_mean = 0.0;       // s: integral of S(t) from 0 to horizon (the mean of min(cycle, horizon))
+  double horizon = 0.0;               // s: the end of the last bin with cycles at risk
+  std::int64_t open_cycles = 0;       // cycles still open at the end (censored)
+  std::int64_t truncated = 0;         // cycles open when the measured time began (they enter at their age then)
+  std::vector<std::int64_t> censored_hist;   // open cycles' ages at the end, on the cycle histogram's bins
+  std::vector<std::int64_t> truncated_hist;  // open cycles' ages when the measured time began, same bins
+  std::vector<double> survival;       // S at the bins' lower edges, [bins + 1]: S(0) = 1, last at the open bin's edge
 };
 
 // Circulation through the draft tube (definitions in kernels/run_statistics.hpp).
@@ -52,7 +70,11 @@ struct CirculationResult {
   double circulation_per_s = 0.0;          // net up through the bottom plane: (entries - bottom_down) / measured_time
   double circulation_kg_per_s = 0.0;       // the same times the particle mass
   double top_net_per_s = 0.0;              // net up through the top plane: (top_up - top_down) / measured_time
-  TimeDistribution cycle, residence;
+  TimeDistribution cycle, residence;       // cycle: the completed cycles only (censored: long cycles are missing)
+  CycleSurvival survival;                  // the cycle time with the open cycles (unbiased), statistics_results.hpp
+  std::int64_t tracked_particles = 0;      // particles the tracking follows (all of the run's)
+  std::int64_t never_entered = 0;          // of them, particles that never entered the tube from below since step 1
+  std::vector<std::int64_t> passes_per_particle;   // [k]: particles with k entries from below in the measured time
   std::vector<std::int64_t> transitions;   // num_zones x num_zones, from-major: zone changes between steps
 };
 
@@ -90,6 +112,8 @@ struct RunResult {
   std::string precision, integrator, drag, gas, walls;   // walls: "fixed" fast path or "models"
   bool rotation = false;
   std::int64_t particles = 0, steps = 0;
+  double measured_time = 0.0;           // s of simulated time after the warm-up (impact rates are per this)
+  std::int64_t impacts_warmup = 0;      // wall impacts in the warm-up (not in the impact tables)
   double dt = 0.0, simulated_time = 0.0, wall_seconds = 0.0, particle_steps_per_second = 0.0;
   std::uint64_t bytes_per_particle = 0;
   std::int64_t samples = 0;             // statistics samples taken (after warm-up)

@@ -177,6 +177,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
     if (st.pass_start.extent(0) == 0) return;   // tracking off
     permute(st.pass_start);
     permute(st.last_entry);
+    permute(st.passes);
   };
 
   RunResult res;
@@ -207,17 +208,18 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
         deposit_drag(exec, p, lat->gas, Drag{}, prm, *lat->deposit);
         finish_force_deposit(exec, *lat->deposit, lat->solver->force);
       }
-      t = push_particles(exec, p, bed, lat->gas, Drag{}, Integrator{}, walls, prm, st.impacts,
+      t = push_particles(exec, p, bed, lat->gas, Drag{}, Integrator{}, walls, prm, st.impacts.measuring(measuring),
                          circulation_tracker(st, zones, step, measuring));
       if (s.lattice.coupling != Coupling::frozen) {   // the gas advances with the particles
         lat->solver->step(lat->setup.substeps);
         lat->refresh(false);
       }
     } else {
-      t = push_particles(exec, p, bed, analytic_gas, Drag{}, Integrator{}, walls, prm, st.impacts,
+      t = push_particles(exec, p, bed, analytic_gas, Drag{}, Integrator{}, walls, prm, st.impacts.measuring(measuring),
                          circulation_tracker(st, zones, step, measuring));
     }
     for (int k = 0; k < tally::size; ++k) st.push_tally(k) += t.v[k];
+    if (step == warm_steps) record_open_cycles(exec, st, step);   // the cycles the measured time starts in
     const double t0 = timer.seconds();
     if (measuring && (step - warm_steps) % every == 0) {
       st.add_zone_sample(sample_zones(exec, p, zones, st.vz_hist));
@@ -278,7 +280,8 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
                           : 0.0;
   res.bytes_per_particle += RunStatistics<Mem>::bytes_per_particle(st.layout.tracking);
   const double measured = double(nsteps - warm_steps) * s.dt;
-  collect_statistics(st, s.diameter, s.density, measured, res);
+  res.measured_time = measured;
+  collect_statistics(st, s.diameter, s.density, measured, nsteps, res);
 
   const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.vz_hist);
   const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.impacts.data);
@@ -294,6 +297,9 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
       const double m2 = double(st.get_moment(zstat::vz2_sum + k)) * zstat::vz2_unit / n;
       z.std_vz = std::sqrt(std::max(0.0, m2 - z.mean_vz * z.mean_vz));
       z.median_vz = histogram_median(&hist(k, 0), zstat::vz_bins, -zstat::vz_range - zstat::vz_bin, zstat::vz_bin);
+      const int mb = histogram_median_bin(&hist(k, 0), zstat::vz_bins);
+      z.median_vz_open = mb == 0 ? -1 : mb == zstat::vz_bins - 1 ? 1 : 0;
+      if (z.median_vz_open != 0) z.median_vz = z.median_vz_open * zstat::vz_range;   // the open bin's edge, a bound
     }
     z.fraction = total_active_samples > 0 ? double(zcount) / double(total_active_samples) : 0.0;
     for (int b = 0; b < zstat::vz_bins; ++b) res.vz_hist.push_back(hist(k, b));
@@ -310,11 +316,13 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
     wr.mean_angle_deg = fixed_mean(imp(w, istat::theta_sum), wr.impacts) * 180.0 / M_PI;
     wr.mean_e_n = fixed_mean(imp(w, istat::en_sum), wr.impacts);
     wr.mean_e_t = fixed_mean(imp(w, istat::et_sum), wr.impacts);
-    wr.impact_rate = double(wr.impacts) / (double(s.count) * res.simulated_time);
+    wr.impact_rate = measured > 0 ? double(wr.impacts) / (double(s.count) * measured) : 0.0;
+    res.impacts_warmup -= wr.impacts;
     for (int b = 0; b < istat::angle_bins; ++b) wr.angle_hist.push_back(imp(w, istat::angle_hist + b));
     for (int b = 0; b < istat::speed_bins; ++b) wr.speed_hist.push_back(imp(w, istat::speed_hist + b));
   }
   res.impacts = st.push_tally(tally::impacts);
+  res.impacts_warmup += res.impacts;   // every impact the push resolved, less those the tables hold
   res.errors = st.push_tally(tally::errors);
   res.truncated_steps = st.push_tally(tally::truncated);
   res.resting_contacts = st.push_tally(tally::resting);

@@ -1,6 +1,7 @@
 // statistics_results.hpp: the run statistics' accumulators (kernels/run_statistics.hpp) turned
 // into the results of a run (SI units), on the host. Used by the time loop and by the tests.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -19,6 +20,8 @@ inline TimeDistribution time_distribution(std::int64_t count, std::int64_t step_
   d.bin_width = bin_width;
   d.hist = hist;
   d.median = histogram_median(hist.data(), int(hist.size()), 0.0, bin_width);
+  d.median_open = histogram_median_bin(hist.data(), int(hist.size())) == int(hist.size()) - 1;
+  if (d.median_open) d.median = double(hist.size() - 1) * bin_width;   // the open bin's edge: a lower bound
   return d;
 }
 
@@ -37,10 +40,83 @@ std::vector<std::int64_t> to_vector(const V& v) {
 
 }  // namespace stats_results_detail
 
-// Fills res.circulation and res.profiles; `measured`: s of simulated time after the warm-up;
-// diameter and density of the particles give their mass.
+// The cycle time's survival function S(t) from every cycle seen, by the life-table (actuarial)
+// form of the Kaplan-Meier estimator on the histogram's bins (Kalbfleisch & Prentice, 2002,
+// ch. 4; Klein & Moeschberger, 2003, 5.4, with delayed entry 4.6): in bin k of width h,
+// n_k at risk at its start, d_k cycles ending in it, c_k open at the end (censored) and a_k
+// open when the measured time began, entering the risk set at their age then (left truncation:
+// the cycles of their start that ended in the warm-up are not counted, so they may not be
+// either); censoring and delayed entry count half in their bin:
+//   q_k = d_k / (n_k + a_k/2 - c_k/2),  S((k+1) h) = S(k h) (1 - q_k),  n_{k+1} = n_k + a_k - d_k - c_k.
+// `starts`: cycles that began in the measured time (entries), at risk from age 0. The horizon
+// ends at the first bin with none at risk or at the open last bin, where S cannot be followed.
+inline void cycle_survival(const std::vector<std::int64_t>& d, const std::vector<std::int64_t>& c,
+                           const std::vector<std::int64_t>& a, std::int64_t starts, double h, CycleSurvival& out) {
+  const int bins = int(d.size()) - 1;   // the last bin is open-ended
+  out.survival.assign(1, 1.0);
+  out.median_open = true;
+  double n = double(starts), S = 1.0, area = 0.0;
+  int k = 0;
+  for (; k < bins; ++k) {
+    const double at_risk = n + 0.5 * double(a[k]) - 0.5 * double(c[k]);
+    if (at_risk <= 0.0) break;
+    const double q = std::min(1.0, double(d[k]) / at_risk);
+    const double S1 = S * (1.0 - q);
+    if (out.median_open && S1 <= 0.5) {
+      out.median = (double(k) + (S - 0.5) / (S - S1)) * h;
+      out.median_open = false;
+    }
+    area += 0.5 * (S + S1) * h;
+    S = S1;
+    out.survival.push_back(S);
+    n += double(a[k] - d[k] - c[k]);
+  }
+  out.horizon = double(k) * h;
+  out.restricted_mean = area;
+  if (out.median_open) out.median = out.horizon;
+}
+
+// The circulation results that need the per-particle tracking state at the end (step end_step):
+// the open cycles, the particles that never entered, the passes per particle, Little's law
+// (every particle is in exactly one cycle at every instant once all circulate, so the
+// particle-seconds in cycles per second are N: mean cycle = N / entry rate, Little 1961) and
+// the life-table survival of the cycle time.
 template <class Mem>
-void collect_statistics(const RunStatistics<Mem>& st, double diameter, double density, double measured, RunResult& res) {
+void collect_open_cycles(const RunStatistics<Mem>& st, std::int64_t end_step, CirculationResult& c) {
+  using namespace stats_results_detail;
+  const StatisticsLayout& L = st.layout;
+  const auto le = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.last_entry);
+  const auto np = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.passes);
+  CycleSurvival& s = c.survival;
+  s.censored_hist.assign(std::size_t(L.cycle_bins + 1), 0);
+  c.tracked_particles = std::int64_t(le.extent(0));
+  c.never_entered = 0;
+  s.open_cycles = s.truncated = 0;
+  c.passes_per_particle.clear();
+  for (std::size_t i = 0; i < le.extent(0); ++i) {
+    if (le(i) < 0) {
+      ++c.never_entered;
+    } else {
+      ++s.open_cycles;
+      ++s.censored_hist[std::size_t(stats_detail::time_bin(end_step - le(i), L.dt, L.cycle_max, L.cycle_bins))];
+    }
+    const std::size_t k = std::size_t(np(i));
+    if (c.passes_per_particle.size() <= k) c.passes_per_particle.resize(k + 1, 0);
+    ++c.passes_per_particle[k];
+  }
+  s.truncated_hist = to_vector(st.trunc_hist);
+  for (auto v : s.truncated_hist) s.truncated += v;
+  const double rate = c.entries_per_s;
+  s.little_mean = rate > 0 ? double(c.tracked_particles) / rate : 0.0;
+  s.little_mean_entered = rate > 0 ? double(c.tracked_particles - c.never_entered) / rate : 0.0;
+  cycle_survival(c.cycle.hist, s.censored_hist, s.truncated_hist, c.entries, L.cycle_max / L.cycle_bins, s);
+}
+
+// Fills res.circulation and res.profiles; `measured`: s of simulated time after the warm-up,
+// which ends at step end_step; diameter and density of the particles give their mass.
+template <class Mem>
+void collect_statistics(const RunStatistics<Mem>& st, double diameter, double density, double measured, std::int64_t end_step,
+                        RunResult& res) {
   using namespace stats_results_detail;
   const StatisticsLayout& L = st.layout;
   CirculationResult& c = res.circulation;
@@ -63,6 +139,7 @@ void collect_statistics(const RunStatistics<Mem>& st, double diameter, double de
   c.cycle = time_distribution(e(ev::cycles), e(ev::cycle_steps), to_vector(st.cycle_hist), L.cycle_max / L.cycle_bins, L.dt);
   c.residence = time_distribution(e(ev::passes), e(ev::pass_steps), to_vector(st.residence_hist),
                                   L.residence_max / L.residence_bins, L.dt);
+  if (L.tracking) collect_open_cycles(st, end_step, c);
 
   ProfileResult& pr = res.profiles;
   pr.sampled = L.profiles;

@@ -52,6 +52,52 @@ std::string int_list(const std::vector<std::int64_t>& v) {
   return out + "]";
 }
 
+std::string num_list(const std::vector<double>& v) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < v.size(); ++k) out += (k ? ", " : "") + num(v[k]);
+  return out + "]";
+}
+
+const char* boolean(bool b) { return b ? "true" : "false"; }
+
+// A median for a table: a value in an open-ended end bin only bounds it (open: -1 below, +1 above).
+std::string median_text(double v, int open, const char* format) {
+  char buf[32];
+  if (open != 0) std::snprintf(buf, sizeof buf, open < 0 ? "< %.4g" : "> %.4g", v);
+  else std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+// Mean passes per particle from the passes-per-particle histogram.
+double mean_passes(const CirculationResult& c) {
+  double n = 0, sum = 0;
+  for (std::size_t k = 0; k < c.passes_per_particle.size(); ++k) {
+    n += double(c.passes_per_particle[k]);
+    sum += double(k) * double(c.passes_per_particle[k]);
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+double fraction(std::int64_t part, std::int64_t whole) { return whole > 0 ? double(part) / double(whole) : 0.0; }
+
+}  // namespace
+
+namespace {
+// The cycle time from every cycle (CycleSurvival), the particles that never entered, the passes per particle.
+std::string survival_json(const CirculationResult& c) {
+  const CycleSurvival& s = c.survival;
+  std::ostringstream o;
+  o << "{\"little_mean_s\": " << num(s.little_mean) << ", \"little_mean_entered_s\": " << num(s.little_mean_entered)
+    << ", \"km_median_s\": " << num(s.median) << ", \"km_median_open\": " << boolean(s.median_open)
+    << ", \"km_restricted_mean_s\": " << num(s.restricted_mean) << ", \"km_horizon_s\": " << num(s.horizon)
+    << ", \"open_cycles_at_end\": " << s.open_cycles << ", \"open_cycles_at_start\": " << s.truncated
+    << ",\n      \"tracked_particles\": " << c.tracked_particles << ", \"never_entered\": " << c.never_entered
+    << ", \"never_entered_fraction\": " << num(fraction(c.never_entered, c.tracked_particles))
+    << ", \"mean_passes_per_particle\": " << num(mean_passes(c))
+    << ",\n      \"passes_per_particle\": " << int_list(c.passes_per_particle)
+    << ",\n      \"km_survival_at_bin_edges\": " << num_list(s.survival) << "}";
+  return o.str();
+}
 }  // namespace
 
 std::string summary_json(const RunResult& r) {
@@ -66,7 +112,8 @@ std::string summary_json(const RunResult& r) {
   o << "  \"wall_path\": " << quoted(r.walls) << ",\n  \"rotation\": " << (r.rotation ? "true" : "false") << ",\n";
   o << "  \"particles\": " << r.particles << ",\n  \"steps\": " << r.steps << ",\n";
   o << "  \"dt_s\": " << num(r.dt) << ",\n  \"simulated_time_s\": " << num(r.simulated_time) << ",\n";
-  o << "  \"warmup_s\": " << num(r.warmup) << ",\n  \"statistics_samples\": " << r.samples << ",\n";
+  o << "  \"warmup_s\": " << num(r.warmup) << ",\n  \"measured_time_s\": " << num(r.measured_time)
+    << ",\n  \"statistics_samples\": " << r.samples << ",\n";
   o << "  \"wall_clock_s\": " << num(r.wall_seconds) << ",\n";
   o << "  \"statistics_wall_clock_s\": " << num(r.stats_seconds) << ",\n";
   o << "  \"sort_wall_clock_s\": " << num(r.sort_seconds) << ",\n";
@@ -74,7 +121,7 @@ std::string summary_json(const RunResult& r) {
   o << "  \"bytes_per_particle\": " << r.bytes_per_particle << ",\n";
   o << "  \"fates\": {\"active\": " << r.active << ", \"error\": " << r.errors << "},\n";
   o << "  \"wall_violations\": " << r.wall_violations << ",\n";
-  o << "  \"impacts\": " << r.impacts << ",\n";
+  o << "  \"impacts\": " << r.impacts << ",\n  \"impacts_warmup\": " << r.impacts_warmup << ",\n";
   o << "  \"truncated_particle_steps\": " << r.truncated_steps << ",\n";
   o << "  \"resting_contacts\": " << r.resting_contacts << ",\n";
   o << "  \"zones\": {\n";
@@ -82,7 +129,8 @@ std::string summary_json(const RunResult& r) {
     const ZoneResult& zr = r.zones[z];
     o << "    " << quoted(zone_name(z)) << ": {\"particle_samples\": " << zr.samples
       << ", \"fraction\": " << num(zr.fraction) << ", \"mean_vz_m_per_s\": " << num(zr.mean_vz)
-      << ", \"median_vz_m_per_s\": " << num(zr.median_vz) << ", \"std_vz_m_per_s\": " << num(zr.std_vz)
+      << ", \"median_vz_m_per_s\": " << num(zr.median_vz) << ", \"median_vz_open\": " << boolean(zr.median_vz_open != 0)
+      << ", \"std_vz_m_per_s\": " << num(zr.std_vz)
       << ", \"impacts\": " << zr.impacts << ", \"mean_e_n\": " << num(zr.mean_e_n) << ", \"mean_e_t\": " << num(zr.mean_e_t)
       << ", \"gas_mean_uz_m_per_s\": " << num(r.gas_report.zone_uz[z]) << "}" << (z + 1 < num_zones ? "," : "") << "\n";
   }
@@ -103,7 +151,7 @@ std::string summary_json(const RunResult& r) {
   const CirculationResult& c = r.circulation;
   auto dist = [](const TimeDistribution& d) {
     return "{\"count\": " + std::to_string(d.count) + ", \"mean_s\": " + num(d.mean) + ", \"median_s\": " + num(d.median) +
-           ", \"bin_width_s\": " + num(d.bin_width) + ", \"last_bin_open\": true, \"histogram\": " + int_list(d.hist) + "}";
+           ", \"median_open\": " + boolean(d.median_open) + ", \"bin_width_s\": " + num(d.bin_width) + ", \"last_bin_open\": true, \"histogram\": " + int_list(d.hist) + "}";
   };
   o << "  \"circulation\": {\"tracked\": " << (c.tracked ? "true" : "false") << ", \"measured_time_s\": " << num(c.measured_time)
     << ", \"particle_mass_kg\": " << num(c.particle_mass) << ",\n    \"tube_entries_from_below\": " << c.entries
@@ -112,6 +160,7 @@ std::string summary_json(const RunResult& r) {
     << ", \"top_plane_net_up_per_s\": " << num(c.top_net_per_s) << ",\n    \"circulation_rate_particles_per_s\": " << num(c.circulation_per_s)
     << ", \"circulation_rate_kg_per_s\": " << num(c.circulation_kg_per_s) << ",\n    \"passes_exit_top\": " << c.exits_top
     << ", \"passes_exit_bottom\": " << c.exits_bottom << ",\n    \"cycle_time\": " << dist(c.cycle)
+    << ",\n    \"cycle_time_all\": " << survival_json(c)
     << ",\n    \"residence_time_tube\": " << dist(c.residence) << ",\n    \"zone_transitions\": {";
   for (int a = 0; a < num_zones && !c.transitions.empty(); ++a) {
     o << (a ? ", " : "") << quoted(zone_name(a)) << ": {";
@@ -163,12 +212,12 @@ std::string impacts_csv(const RunResult& r) {
 std::string zones_csv(const RunResult& r) {
   std::ostringstream o;
   o << "zone,particle_samples,fraction,mean_vz_m_per_s,median_vz_m_per_s,std_vz_m_per_s,impacts,mean_e_n,mean_e_t,"
-       "gas_mean_uz_m_per_s\n";
+       "gas_mean_uz_m_per_s,median_vz_open\n";
   for (int z = 0; z < num_zones; ++z) {
     const ZoneResult& zr = r.zones[z];
     o << zone_name(z) << "," << zr.samples << "," << num(zr.fraction) << "," << num(zr.mean_vz) << "," << num(zr.median_vz)
       << "," << num(zr.std_vz) << "," << zr.impacts << "," << num(zr.mean_e_n) << "," << num(zr.mean_e_t) << ","
-      << num(r.gas_report.zone_uz[z]) << "\n";
+      << num(r.gas_report.zone_uz[z]) << "," << zr.median_vz_open << "\n";
   }
   return o.str();
 }
@@ -234,22 +283,73 @@ std::vector<std::pair<std::string, std::string>> statistics_tables(const RunResu
           << d.hist[b] << "\n";
       return o.str();
     };
-    out.emplace_back("cycle_time.csv", hist(cc.cycle, "cycle_time"));
+    {
+      const CycleSurvival& sv = cc.survival;
+      std::ostringstream o;
+      o << "cycle_time_lo_s,cycle_time_hi_s,count,open_at_end,open_at_start,km_survival_at_lo\n";
+      for (std::size_t b = 0; b < cc.cycle.hist.size(); ++b)
+        o << num(double(b) * cc.cycle.bin_width) << ","
+          << (b + 1 < cc.cycle.hist.size() ? num(double(b + 1) * cc.cycle.bin_width) : "inf") << "," << cc.cycle.hist[b] << ","
+          << (b < sv.censored_hist.size() ? sv.censored_hist[b] : 0) << ","
+          << (b < sv.truncated_hist.size() ? sv.truncated_hist[b] : 0) << ","
+          << (b < sv.survival.size() ? num(sv.survival[b]) : "") << "\n";
+      out.emplace_back("cycle_time.csv", o.str());
+      std::ostringstream q;
+      q << "passes,particles\n";
+      for (std::size_t k = 0; k < cc.passes_per_particle.size(); ++k) q << k << "," << cc.passes_per_particle[k] << "\n";
+      out.emplace_back("passes_per_particle.csv", q.str());
+    }
     out.emplace_back("residence_time.csv", hist(cc.residence, "residence_time"));
     std::ostringstream o;
     o << "measured_time_s,tube_entries_from_below,tube_entries_per_s,bottom_plane_crossings_down,top_plane_crossings_up,"
          "top_plane_crossings_down,top_plane_net_up_per_s,circulation_rate_particles_per_s,"
          "circulation_rate_kg_per_s,cycles,cycle_time_mean_s,cycle_time_median_s,passes,residence_time_mean_s,"
-         "residence_time_median_s,passes_exit_top,passes_exit_bottom\n";
+         "residence_time_median_s,passes_exit_top,passes_exit_bottom,cycle_time_median_open,residence_time_median_open,"
+         "cycle_time_little_s,cycle_time_little_entered_s,cycle_time_km_median_s,cycle_time_km_median_open,"
+         "cycle_time_km_restricted_mean_s,cycle_time_km_horizon_s,open_cycles_at_end,open_cycles_at_start,tracked_particles,"
+         "never_entered_fraction,mean_passes_per_particle\n";
     o << num(cc.measured_time) << "," << cc.entries << "," << num(cc.entries_per_s) << "," << cc.bottom_down << "," << cc.top_up
       << "," << cc.top_down << "," << num(cc.top_net_per_s) << ","
       << num(cc.circulation_per_s) << "," << num(cc.circulation_kg_per_s) << "," << cc.cycle.count << "," << num(cc.cycle.mean)
       << "," << num(cc.cycle.median) << "," << cc.residence.count << "," << num(cc.residence.mean) << ","
-      << num(cc.residence.median) << "," << cc.exits_top << "," << cc.exits_bottom << "\n";
+      << num(cc.residence.median) << "," << cc.exits_top << "," << cc.exits_bottom << "," << int(cc.cycle.median_open) << ","
+      << int(cc.residence.median_open) << "," << num(cc.survival.little_mean) << "," << num(cc.survival.little_mean_entered)
+      << "," << num(cc.survival.median) << "," << int(cc.survival.median_open) << "," << num(cc.survival.restricted_mean) << ","
+      << num(cc.survival.horizon) << "," << cc.survival.open_cycles << "," << cc.survival.truncated << ","
+      << cc.tracked_particles << "," << num(fraction(cc.never_entered, cc.tracked_particles)) << "," << num(mean_passes(cc))
+      << "\n";
     out.emplace_back("circulation.csv", o.str());
   }
   return out;
 }
+
+namespace {
+// The unbiased cycle time (every cycle, open ones censored), the particles that never entered,
+// the passes per particle.
+void print_cycle_survival(const CirculationResult& c, std::ostream& os) {
+  const CycleSurvival& s = c.survival;
+  char line[256];
+  if (c.entries > 0)
+    std::snprintf(line, sizeof line, "  cycle time        mean %.4g s (Little: %lld particles / %.4g entries per s; %.4g s for the entered only)\n",
+                  s.little_mean, (long long)c.tracked_particles, c.entries_per_s, s.little_mean_entered);
+  else
+    std::snprintf(line, sizeof line, "  cycle time        no entries in %.3g s measured (run longer)\n", c.measured_time);
+  os << line;
+  if (c.entries + s.truncated == 0) return;   // no cycle seen: no life table
+  std::snprintf(line, sizeof line, "                    median %s s, mean up to %.3g s %.4g s  (life table; %lld open at the end, %lld at the start)\n",
+                median_text(s.median, s.median_open ? 1 : 0, "%.4g").c_str(), s.horizon, s.restricted_mean,
+                (long long)s.open_cycles, (long long)s.truncated);
+  os << line;
+  const auto& pp = c.passes_per_particle;
+  auto share = [&](std::size_t k) { return k < pp.size() ? 100.0 * fraction(pp[k], c.tracked_particles) : 0.0; };
+  std::int64_t more = 0;
+  for (std::size_t k = 3; k < pp.size(); ++k) more += pp[k];
+  std::snprintf(line, sizeof line, "  passes/particle   mean %.3g; 0: %.1f%%  1: %.1f%%  2: %.1f%%  3+: %.1f%%   never entered since t = 0: %.1f%%\n",
+                mean_passes(c), share(0), share(1), share(2), 100.0 * fraction(more, c.tracked_particles),
+                100.0 * fraction(c.never_entered, c.tracked_particles));
+  os << line;
+}
+}  // namespace
 
 void print_summary(const RunResult& r, std::ostream& os) {
   char line[256];
@@ -288,13 +388,15 @@ void print_summary(const RunResult& r, std::ostream& os) {
   os << line;
   for (int z = 0; z < num_zones; ++z) {
     const ZoneResult& zr = r.zones[z];
-    std::snprintf(line, sizeof line, "  %-12s %7.1f%% %+10.4f %+10.4f %9.4f %10lld %7.3f %7.3f %+10.4f\n", zone_name(z),
-                  100.0 * zr.fraction, zr.mean_vz, zr.median_vz, zr.std_vz, (long long)zr.impacts, zr.mean_e_n, zr.mean_e_t,
-                  g.zone_uz[z]);
+    std::snprintf(line, sizeof line, "  %-12s %7.1f%% %+10.4f %10s %9.4f %10lld %7.3f %7.3f %+10.4f\n", zone_name(z),
+                  100.0 * zr.fraction, zr.mean_vz, median_text(zr.median_vz, zr.median_vz_open, "%+.4f").c_str(), zr.std_vz,
+                  (long long)zr.impacts, zr.mean_e_n, zr.mean_e_t, g.zone_uz[z]);
     os << line;
   }
   os << "  (velocities in m/s; gas u_z: mean over the zone's gas volume; e_n, e_t: mean coefficients applied at the\n"
-        "   impacts in the zone)\n\nwall impacts\n";
+        "   impacts in the zone)\n\n";
+  std::snprintf(line, sizeof line, "wall impacts (after the warm-up; %lld more in it)\n", (long long)r.impacts_warmup);
+  os << line;
   std::snprintf(line, sizeof line, "  %-12s %-17s %11s %10s %10s %9s %7s %7s\n", "wall", "model", "impacts", "per p per s",
                 "|v_n| m/s", "angle deg", "e_n", "e_t");
   os << line;
@@ -316,11 +418,12 @@ void print_summary(const RunResult& r, std::ostream& os) {
                   c.measured_time > 0 ? double(c.top_down) / c.measured_time : 0.0, c.top_net_per_s);
     os << line;
     if (c.cycle.count > 0)
-      std::snprintf(line, sizeof line, "  cycle time        mean %.4g s  median %.4g s  (%lld cycles)\n", c.cycle.mean, c.cycle.median,
-                    (long long)c.cycle.count);
+      std::snprintf(line, sizeof line, "  completed cycles  mean %.4g s  median %s s  (%lld cycles; short ones only: biased low)\n",
+                    c.cycle.mean, median_text(c.cycle.median, c.cycle.median_open, "%.4g").c_str(), (long long)c.cycle.count);
     else
-      std::snprintf(line, sizeof line, "  cycle time        none completed in %.3g s measured (run longer)\n", c.measured_time);
+      std::snprintf(line, sizeof line, "  completed cycles  none in %.3g s measured\n", c.measured_time);
     os << line;
+    print_cycle_survival(c, os);
     std::snprintf(line, sizeof line, "  tube residence    mean %.4g s  median %.4g s  (%lld passes: %lld out the top, %lld back down)\n",
                   c.residence.mean, c.residence.median, (long long)c.residence.count, (long long)c.exits_top,
                   (long long)c.exits_bottom);
@@ -332,11 +435,11 @@ void print_summary(const RunResult& r, std::ostream& os) {
 }
 
 namespace {
-// impacts per particle per second, over all walls
+// impacts per particle per measured second (after the warm-up), over all walls
 double total_rate(const RunResult& r) {
   std::int64_t n = 0;
   for (const auto& w : r.walls_by_id) n += w.impacts;
-  return r.simulated_time > 0 ? double(n) / (double(r.particles) * r.simulated_time) : 0.0;
+  return r.measured_time > 0 ? double(n) / (double(r.particles) * r.measured_time) : 0.0;
 }
 }  // namespace
 

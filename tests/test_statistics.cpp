@@ -6,11 +6,13 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 #include <sstream>
 #include <vector>
 
 #include "push_harness.hpp"
 #include "scene.hpp"
+#include "simulation.hpp"
 #include "run_statistics.hpp"
 #include "statistics_results.hpp"
 #include "summary.hpp"
@@ -117,7 +119,7 @@ TEST_CASE("a prescribed circulation gives its cycle time, residence time and cir
 
   RunResult res;
   const double measured = double(nsteps - warm) * dt;
-  collect_statistics(st, 1e-3, 2500.0, measured, res);
+  collect_statistics(st, 1e-3, 2500.0, measured, nsteps, res);
   const CirculationResult& c = res.circulation;
   CHECK(c.cycle.mean == Approx((0.1 * c0 + 0.05 * c1) / double(c0 + c1)).epsilon(1e-12));
   CHECK(c.residence.mean == Approx((0.03 * p0 + 0.02 * p1) / double(p0 + p1)).epsilon(1e-12));
@@ -134,6 +136,176 @@ TEST_CASE("a prescribed circulation gives its cycle time, residence time and cir
   CHECK(c.top_down == from_above);
   CHECK(c.top_net_per_s == Approx(double(p0 - from_above) / measured).epsilon(1e-12));
   CHECK(c.entries_per_s == Approx(double(e0 + e1) / measured).epsilon(1e-12));
+}
+
+namespace {
+// Step n's position of a particle that enters the tube from below at the steps in `entries`
+// (sorted, some before step 0): the tube for 10 steps, the fountain for 10, then the annulus,
+// and the gap for the 5 steps before the next entry (cycles are >= 30 steps).
+Vec3<double> renewal_position(const std::vector<std::int64_t>& entries, std::size_t& k, std::int64_t n) {
+  while (k + 1 < entries.size() && entries[k + 1] <= n) ++k;
+  const std::int64_t age = n - entries[k];
+  if (k + 1 < entries.size() && entries[k + 1] - n <= 5) return in_gap;
+  return age < 10 ? in_tube : age < 20 ? in_fountain : in_annulus;
+}
+}  // namespace
+
+TEST_CASE("cycles longer than the measured time: Little's law and the life table recover them, the completed ones do not",
+          "[statistics]") {
+  const SpoutBedParams g;
+  const SpoutBed<double> bed(g);
+  const double dt = 0.01;
+  const StatisticsLayout L = layout_for(g, dt);   // cycle histogram: 200 bins of 0.05 s over [0, 10) s
+  const std::int64_t nsteps = 600, warm = 200;    // 6 s, the last 4 s measured
+  const int N = 10000;
+  // Each particle a stationary renewal process of cycles of 30 + K steps, K geometric with
+  // P(K >= k) = q^k, q = exp(-dt / tau): 0.3 s plus an exponential of tau = 5.7 s, started
+  // 60 s (10 mean cycles) before step 0 at a random phase.
+  const double tau = 5.7, q = std::exp(-dt / tau);
+  const double mean = 0.3 + dt * q / (1.0 - q);     // 5.995 s, longer than the 4 s measured
+  const double median = 0.3 + tau * std::log(2.0);  // 4.25 s (S(t) = exp(-(t - 0.3) / tau) beyond 0.3 s)
+  std::mt19937_64 rng(20261215);
+  std::uniform_int_distribution<int> phase(0, 600);
+  std::vector<std::vector<std::int64_t>> entries(N);
+  std::vector<std::int64_t> passes(N, 0);
+  std::int64_t never = 0;
+  for (int i = 0; i < N; ++i) {
+    for (std::int64_t t = -6000 - phase(rng); t <= nsteps + 40;) {
+      entries[i].push_back(t);
+      const double x = std::exponential_distribution<double>(1.0 / tau)(rng);
+      t += 30 + std::int64_t(std::floor(x / dt));
+    }
+    bool entered = false;
+    for (auto e : entries[i]) {
+      if (e > warm && e <= nsteps) ++passes[i];
+      if (e >= 1 && e <= nsteps) entered = true;
+    }
+    never += entered ? 0 : 1;
+  }
+  ParticleStore<double> p(N);
+  const RunStatistics<Mem> st(L, p.size(), tally::size);
+  const Kokkos::DefaultExecutionSpace exec;
+  std::vector<std::size_t> at(N, 0);
+  std::vector<Vec3<double>> x(N);
+  auto move_to = [&](std::int64_t n) {
+    for (int i = 0; i < N; ++i) x[i] = renewal_position(entries[i], at[i], n);
+    place(p, x);
+  };
+  move_to(0);
+  init_tracking(exec, p, bed, st);
+  for (std::int64_t n = 1; n <= nsteps; ++n) {
+    move_to(n);
+    track_circulation(exec, p, bed, st, n, n > warm);
+    if (n == warm) record_open_cycles(exec, st, n);
+  }
+  RunResult res;
+  collect_statistics(st, 1e-3, 2500.0, double(nsteps - warm) * dt, nsteps, res);
+  const CirculationResult& c = res.circulation;
+  const CycleSurvival& s = c.survival;
+  INFO("little " << s.little_mean << " median " << s.median << " restricted " << s.restricted_mean << " completed "
+                 << c.cycle.mean << " true mean " << mean << " median " << median);
+  // Every cycle at risk leaves it once: it began in the measured time (an entry) or was open when
+  // it began; it completed in it or is open at the end.
+  CHECK(c.entries + s.truncated == c.cycle.count + s.open_cycles);
+  CHECK(c.tracked_particles == N);
+  CHECK(c.never_entered == never);
+  std::vector<std::int64_t> expect_passes;
+  for (auto n : passes) {
+    if (expect_passes.size() <= std::size_t(n)) expect_passes.resize(std::size_t(n) + 1, 0);
+    ++expect_passes[std::size_t(n)];
+  }
+  CHECK(c.passes_per_particle == expect_passes);
+  // Sampling errors: the entry count of N stationary renewal processes over T has variance
+  // ~ N T sigma^2 / mu^3 (Cox 1962): ~1.2 % on the rate here, and Little's mean within 5 %. The
+  // life table's S near the median rests on ~1500 cycles at risk: sd(S) ~ 0.01, sd(median)
+  // ~ 0.01 / f(median) ~ 0.1 s; within 0.3 s.
+  CHECK(s.little_mean == Approx(mean).epsilon(0.05));
+  CHECK(s.little_mean_entered <= s.little_mean);
+  CHECK(!s.median_open);
+  CHECK(s.median == Approx(median).margin(0.3));
+  CHECK(s.horizon == Approx(6.0).margin(1e-9));   // the oldest cycle at risk began at step 1
+  const double restricted = 0.3 + tau * (1.0 - std::exp(-(s.horizon - 0.3) / tau));
+  CHECK(s.restricted_mean == Approx(restricted).epsilon(0.04));
+  for (double t : {1.0, 2.0, 3.0, 5.0}) {
+    const std::size_t k = std::size_t(std::llround(t / 0.05));
+    REQUIRE(k < s.survival.size());
+    CHECK(s.survival[k] == Approx(std::exp(-(t - 0.3) / tau)).margin(0.03));
+  }
+  // The old estimate, the completed cycles' mean, misses the long cycles: far too short.
+  CHECK(c.cycle.mean < 0.6 * mean);
+  CHECK(c.cycle.count > 0);
+}
+
+TEST_CASE("the life table on hand-countable bins: events, censoring, late entry, a median not reached", "[statistics]") {
+  const double h = 0.5;
+  CycleSurvival s;
+  // No censoring: the empirical survival at the bin edges, the mean of bin-uniform lengths.
+  cycle_survival({2, 1, 1, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}, 4, h, s);
+  CHECK(s.survival == std::vector<double>{1.0, 0.5, 0.25, 0.0});
+  CHECK(s.median == Approx(h));
+  CHECK(!s.median_open);
+  CHECK(s.restricted_mean == Approx((2 * 0.5 + 1.5 + 2.5) * h / 4));
+  CHECK(s.horizon == Approx(3 * h));
+  // One censored in bin 1: q = 1/4, 0 / (3 - 1/2), 1 / 2.
+  cycle_survival({1, 0, 1, 0}, {0, 1, 0, 0}, {0, 0, 0, 0}, 4, h, s);
+  CHECK(s.survival[1] == Approx(0.75));
+  CHECK(s.survival[2] == Approx(0.75));
+  CHECK(s.survival[3] == Approx(0.375));
+  CHECK(s.median == Approx((2.0 + 0.25 / 0.375) * h));
+  // Two enter late, in bin 0 (half counted there), one ends in bin 1: q = 1 / 2.
+  cycle_survival({0, 1, 0, 0, 0}, {0, 0, 0, 1, 0}, {2, 0, 0, 0, 0}, 0, h, s);
+  CHECK(s.survival[1] == Approx(1.0));
+  CHECK(s.survival[2] == Approx(0.5));
+  CHECK(s.median == Approx(2 * h));
+  // The risk set empties before S reaches 1/2: the median is open, bounded by the horizon.
+  cycle_survival({1, 0, 0, 0}, {0, 3, 0, 0}, {0, 0, 0, 0}, 4, h, s);
+  CHECK(s.median_open);
+  CHECK(s.horizon == Approx(2 * h));
+  CHECK(s.median == Approx(2 * h));
+  // A median in a histogram's open last bin is flagged and reported as that bin's edge.
+  const std::vector<std::int64_t> hist{1, 0, 4};
+  CHECK(histogram_median_bin(hist.data(), 3) == 2);
+  RunResult r;
+  r.circulation.tracked = true;
+  r.circulation.cycle = stats_results_detail::time_distribution(5, 50, hist, 1.0, 0.1);
+  CHECK(r.circulation.cycle.median_open);
+  CHECK(r.circulation.cycle.median == 2.0);
+  std::ostringstream out;
+  print_summary(r, out);
+  CHECK_THAT(out.str(), Catch::Matchers::Contains("median > 2 s"));
+}
+
+TEST_CASE("impacts count after the warm-up only: cores dropped onto an inelastic distributor", "[statistics]") {
+  // 200 cores dropped 2-4 mm (centres 2.5-4.5 mm up) onto walls with e_n = 0 in still air: one
+  // impact each, within 0.03 s, and then they rest (resting contacts are not impacts).
+  const char* text =
+      "[run]\ndt = 1e-3\nduration = 0.6\nsample_interval = 0.01\n[gas]\nmodel = \"quiescent\"\n"
+      "[particles]\ncount = 200\ndrag = \"none\"\n[injection]\nregion = \"annulus\"\nz_min = 0.0025\nz_max = 0.0045\n"
+      "[walls.default]\nmodel = \"fixed\"\ne_n = 0.0\ne_t = 0.9\n[statistics]\nprofiles = \"off\"\n";
+  Scene s = parse_scene(text, "drop.toml");
+  RunOptions o;
+  o.quiet = true;
+  for (const double warmup : {0.5, 0.0}) {
+    s.warmup = warmup;
+    const RunResult r = run_scene(s, o);
+    INFO("warmup " << warmup);
+    CHECK(r.impacts == 200);   // the push resolved one impact per core either way
+    const WallResult& d = r.walls_by_id[wall_distributor];
+    std::int64_t in_zones = 0;
+    for (const auto& z : r.zones) in_zones += z.impacts;
+    if (warmup > 0) {   // all of them in the warm-up: the tables report none
+      CHECK(d.impacts == 0);
+      CHECK(d.impact_rate == 0.0);
+      CHECK(in_zones == 0);
+      CHECK(r.impacts_warmup == 200);
+    } else {            // without a warm-up the same impacts are the measured ones: the check above can fail
+      CHECK(d.impacts == 200);
+      CHECK(d.impact_rate == Approx(1.0 / 0.6).epsilon(1e-12));
+      CHECK(in_zones == 200);
+      CHECK(r.impacts_warmup == 0);
+    }
+    CHECK(r.measured_time == Approx(0.6 - warmup).epsilon(1e-12));
+  }
 }
 
 TEST_CASE("a linear velocity field gives the analytic bin means of the v_z profiles", "[statistics]") {
@@ -162,7 +334,7 @@ TEST_CASE("a linear velocity field gives the analytic bin means of the v_z profi
   sample_profiles(exec, p, bed, st);   // two samples: the means stay, the counts double
   Kokkos::fence();
   RunResult res;
-  collect_statistics(st, 1e-3, 2500.0, 1.0, res);
+  collect_statistics(st, 1e-3, 2500.0, 1.0, 0, res);
   const ProfileResult& pr = res.profiles;
   for (int j = 0; j < L.height_bins; ++j) {
     const double zc = L.z0 + (j + 0.5) * dz;
@@ -200,7 +372,7 @@ TEST_CASE("the concentration map counts hand-placed particles, per cell and per 
   Kokkos::fence();
   RunResult res;
   res.samples = 4;
-  collect_statistics(st, 1e-3, 2500.0, 1.0, res);
+  collect_statistics(st, 1e-3, 2500.0, 1.0, 0, res);
   std::map<std::pair<int, int>, std::int64_t> expect{{{0, 0}, 5}, {{1, 3}, 2}, {{2, 5}, 1}};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 6; ++j) {
