@@ -7,7 +7,8 @@
 Writes into PLOTDIR (default OUTDIR/plots):
   vz_profiles.png          mean vertical velocity over height (draft tube, annulus) and over radius per height band
   vz_distributions.png     v_z histogram per zone
-  cycle_time.png           cycle (circulation) time histogram, with mean and median
+  cycle_time.png           completed-cycle time histogram, with their mean and median, the Little's-law mean
+                           and the life-table median (open cycles included)
   residence_time.png       draft-tube residence time per pass
   impacts.png              impact angle and normal-speed histograms per wall
   concentration.png        time-averaged particle number per m^3 on the r-z grid
@@ -171,9 +172,18 @@ def main(argv=None):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         ax.bar(lo, n, width=w, align="edge", color="C2", edgecolor="none")
         info = circ.get(key, {})
+        done = "completed " if key == "cycle_time" else ""
         if info.get("count", 0) > 0:
-            ax.axvline(info["mean_s"], color="k", ls="--", label=f"mean {info['mean_s']:.3g} s")
-            ax.axvline(info["median_s"], color="C3", ls=":", label=f"median {info['median_s']:.3g} s")
+            ax.axvline(info["mean_s"], color="k", ls="--", label=f"{done}mean {info['mean_s']:.3g} s")
+            ax.axvline(info["median_s"], color="C3", ls=":",
+                       label=f"{done}median {'> ' if info.get('median_open') else ''}{info['median_s']:.3g} s")
+        every = circ.get("cycle_time_all", {}) if key == "cycle_time" else {}
+        if every.get("little_mean_s", 0) > 0:   # the unbiased cycle time (open cycles included)
+            ax.axvline(every["little_mean_s"], color="C0", ls="-", label=f"Little's-law mean {every['little_mean_s']:.3g} s")
+            med = every["km_median_s"]
+            ax.axvline(med, color="C1", ls="-.",
+                       label=f"life-table median {'> ' if every.get('km_median_open') else ''}{med:.3g} s")
+        if ax.get_legend_handles_labels()[0]:
             ax.legend()
         if n[-1] > 0:
             ax.text(0.98, 0.95, f"{int(n[-1])} above {lo[-1]:.3g} s", transform=ax.transAxes, ha="right", va="top")
