@@ -117,6 +117,16 @@ TEST_CASE("lattice: the sampler reads no gas across the draft-tube wall", "[latt
   double leak_out = 0, leak_in = 0;
   for (std::size_t p = 0; p < out_t.size(); ++p) leak_out = std::fmax(leak_out, std::fabs(out_t[p]) + std::fabs(out_tn[p]));
   for (std::size_t p = 0; p < in_a.size(); ++p) leak_in = std::fmax(leak_in, std::fabs(in_a[p]) + std::fabs(in_an[p]));
+  {   // for reference, the stencil without the wall test (the sampler before it had one)
+    const auto none = TubeOcclusion<double>::none();
+    const auto o = sample_uz(make_gas_lattice<LatticeTrilinear>(exec, geom.dims, geom.origin, dx, geom.flags, tube, 1.0, none), pts.outside);
+    const auto i = sample_uz(make_gas_lattice<LatticeTrilinear>(exec, geom.dims, geom.origin, dx, geom.flags, annulus, 1.0, none), pts.inside);
+    double mo = 0, xo = 0, mi = 0, xi = 0;
+    for (double v : o) { mo += v / o.size(); xo = std::fmax(xo, v); }
+    for (double v : i) { mi += v / i.size(); xi = std::fmax(xi, v); }
+    std::printf("[lattice] tube wall, without the wall test: outside reads %.3f of the tube's gas on average (max %.3f), "
+                "inside %.3f of the annulus's (max %.3f)\n", mo, xo, mi, xi);
+  }
   INFO(out_t.size() << " points outside, " << in_a.size() << " inside");
   CHECK(leak_out < 1e-12);
   CHECK(leak_in < 1e-12);
