@@ -10,6 +10,8 @@
 #include <cstring>
 #include <type_traits>
 
+#include "atomic_file.hpp"
+
 namespace spoutflow {
 
 static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is held as int64");
@@ -89,7 +91,7 @@ void write_attribute(hid_t file, const std::string& path, const std::string& nam
 
 H5Out::H5Out(std::string path) : path_(std::move(path)), hash_(fnv_offset) {
   static const Silence silence;
-  tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+  tmp_ = temporary_name(path_);
   file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file_ < 0) throw IoError(tmp_ + ": cannot create an HDF5 file: " + std::strerror(errno));
 }
@@ -147,7 +149,7 @@ void H5Out::commit() {
   const herr_t closed = H5Fclose(file_);
   file_ = -1;
   if (closed < 0) throw IoError(tmp_ + ": cannot finish the HDF5 file (disk full?)");
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) throw IoError(path_ + ": cannot replace: " + std::strerror(errno));
+  replace_durably(tmp_, path_);   // removes tmp_ itself when it fails
   committed_ = true;
 }
 

@@ -2,7 +2,8 @@
 // attributes), written atomically and read back with checked types, sizes and a content hash.
 //
 // Writes go to `<path>.tmp.<pid>` and are renamed over `path` only by commit(), so a failed or
-// interrupted write never leaves a truncated file or destroys the previous one. commit() stores
+// interrupted write never leaves a truncated file or destroys the previous one (the file and the
+// rename are synced to disk, atomic_file.hpp). commit() stores
 // an FNV-1a hash of every dataset (name and bytes, in write order); verify() recomputes it, which
 // catches a file whose HDF5 structure is intact but whose data were damaged.
 #pragma once

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "atomic_file.hpp"
 #include "impact_statistics.hpp"
 #include "spout_bed.hpp"
 #include "zone_statistics.hpp"
@@ -387,25 +388,25 @@ void prepare_output_dir(const std::string& dir) {
     if (!f) throw IoError(dir + ": the output folder is not writable: " + std::strerror(errno));
   }
   std::remove(probe.c_str());
+  // temporary files of killed runs (write_file_atomic, H5Out), here and in snapshots/
+  for (const std::string& d : {dir, dir + "/snapshots"})
+    for (const std::string& f : remove_stale_temporaries(d))
+      std::fprintf(stderr, "spoutflow: removed %s, left by a run that was killed while writing\n", f.c_str());
 }
 
 void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporary_name(path);
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw IoError(tmp + ": cannot open for writing: " + std::strerror(errno));
     f << text;
-    f.flush();
+    f.close();
     if (!f) {
       std::remove(tmp.c_str());
       throw IoError(tmp + ": write failed: " + std::strerror(errno));
     }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw IoError(path + ": cannot replace: " + why);
-  }
+  replace_durably(tmp, path);
 }
 
 }  // namespace spoutflow

@@ -24,10 +24,12 @@ void print_summary(const RunResult& r, std::ostream& os);
 std::string compare_table(const std::vector<std::string>& models, const std::vector<RunResult>& results);
 std::string compare_csv(const std::vector<std::string>& models, const std::vector<RunResult>& results);
 
-// Creates `dir` (and parents) and proves it writable; throws IoError naming the folder.
+// Creates `dir` (and parents) and proves it writable; throws IoError naming the folder. Removes
+// the temporary files killed runs left in it and in its snapshots/ (reported on stderr).
 void prepare_output_dir(const std::string& dir);
 // Writes `text` to `path` through a temporary file in the same folder and a rename, so an
-// interrupted or failed write never leaves a truncated file or destroys the previous one.
+// interrupted or failed write never leaves a truncated file or destroys the previous one; the
+// file and the rename are synced to disk (atomic_file.hpp).
 void write_file_atomic(const std::string& path, const std::string& text);
 
 }  // namespace spoutflow

@@ -1,13 +1,20 @@
 // test_io.cpp: HDF5 files (round trip, atomic replacement, damaged and truncated files),
-// particle and gas snapshots, checkpoint refusals.
+// particle and gas snapshots, checkpoint refusals, durable atomic writes and the removal of stale
+// temporary files.
 #include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "atomic_file.hpp"
 #include "checkpoint.hpp"
 #include "hdf5_file.hpp"
 #include "scene.hpp"
@@ -272,4 +279,101 @@ TEST_CASE("An output folder that cannot be written fails before the run, naming 
   std::ofstream(file) << "x";
   const std::string m = message_of([&] { prepare_output_dir(file + "/out"); });
   CHECK(m.rfind(file + "/out: cannot create the output folder", 0) == 0);
+}
+
+namespace {
+
+std::string contents(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+// The pid of a child that has exited and been reaped: no process has it (until the pid wraps).
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  REQUIRE(child > 0);
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  REQUIRE(::kill(child, 0) != 0);
+  return child;
+}
+
+// What f writes to stderr (file descriptor 2).
+std::string stderr_of(const std::function<void()>& f) {
+  const std::string log = scratch("stderr.txt");
+  std::fflush(stderr);
+  const int saved = ::dup(2);
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  REQUIRE(fd >= 0);
+  ::dup2(fd, 2);
+  ::close(fd);
+  f();
+  std::fflush(stderr);
+  ::dup2(saved, 2);
+  ::close(saved);
+  return contents(log);
+}
+
+}  // namespace
+
+TEST_CASE("Preparing the output folder removes the temporary files of dead runs only", "[io]") {
+  const std::string dir = scratch("stale-out");
+  fs::remove_all(dir);
+  fs::create_directories(dir + "/snapshots");
+  const std::string dead = std::to_string(dead_pid());
+  const std::vector<std::string> stale = {dir + "/checkpoint.h5.tmp." + dead,
+                                          dir + "/snapshots/particles_000100.h5.tmp." + dead,
+                                          dir + "/summary.json.tmp." + dead};
+  const std::vector<std::string> kept = {
+      dir + "/checkpoint.h5.tmp." + std::to_string(::getpid()),    // this process: alive
+      dir + "/zones.csv.tmp." + std::to_string(::getppid()),       // its parent: alive
+      dir + "/notes.txt.tmp." + dead,                              // not a file spoutflow writes
+      dir + "/checkpoint.h5.tmp.x" + dead,                         // not its naming
+      dir + "/checkpoint.h5.tmp.",
+      dir + "/checkpoint.h5"};
+  for (const auto& f : stale) std::ofstream(f) << "partial";
+  for (const auto& f : kept) std::ofstream(f) << "keep";
+  const std::string report = stderr_of([&] { prepare_output_dir(dir); });
+  for (const auto& f : stale) {
+    INFO(f);
+    CHECK_FALSE(fs::exists(f));
+    CHECK(report.find("spoutflow: removed " + f + ", left by a run that was killed while writing\n") != std::string::npos);
+  }
+  for (const auto& f : kept) {
+    INFO(f);
+    CHECK(contents(f) == "keep");
+    CHECK(report.find(f + ",") == std::string::npos);
+  }
+}
+
+TEST_CASE("Atomic writes are synced and renamed, and a failed one leaves the earlier file intact", "[io]") {
+  const std::string path = scratch("atomic.txt");
+  write_file_atomic(path, "one");
+  CHECK(contents(path) == "one");
+  CHECK(leftovers(path).empty());
+  // fsync itself: on a real file and folder it succeeds (a power loss cannot be simulated here)
+  CHECK_NOTHROW(sync_path(path));
+  CHECK_NOTHROW(sync_path(fs::path(path).parent_path().string()));
+  CHECK(message_of([&] { sync_path(path + ".missing"); }).rfind(path + ".missing: cannot open to sync it", 0) == 0);
+
+  SECTION("the temporary file cannot be created") {
+    fs::create_directories(temporary_name(path));   // a folder where the temporary file would go
+    CHECK(message_of([&] { write_file_atomic(path, "two"); }).rfind(temporary_name(path) + ": cannot open", 0) == 0);
+    fs::remove(temporary_name(path));
+  }
+  SECTION("the temporary file vanished before the rename") {
+    CHECK(message_of([&] { replace_durably(path + ".gone", path); }).rfind(path + ".gone: cannot open to sync", 0) == 0);
+  }
+  SECTION("the rename fails") {
+    const std::string tmp = temporary_name(path);
+    std::ofstream(tmp) << "two";
+    const std::string into_missing = scratch("no-such-folder/atomic.txt");
+    CHECK(message_of([&] { replace_durably(tmp, into_missing); }).rfind(into_missing + ": cannot replace", 0) == 0);
+    CHECK_FALSE(fs::exists(tmp));
+  }
+  CHECK(contents(path) == "one");
+  write_file_atomic(path, "three");
+  CHECK(contents(path) == "three");
+  CHECK(leftovers(path).empty());
 }
