@@ -8,15 +8,23 @@ namespace spoutflow {
 CheckpointWriter::CheckpointWriter(const std::string& path, const std::string& scene_text, const std::string& version)
     : out_(path) {
   out_.attribute("format", std::string(checkpoint_format));
+  out_.attribute("array_order", std::string(checkpoint_array_order));
   out_.attribute("version", version);
   out_.attribute("scene", scene_text);
 }
 
 CheckpointReader::CheckpointReader(const std::string& path, const std::string& scene_text, const std::string& version)
     : in_(path) {
-  if (!in_.has_attribute("format") || in_.attribute_string("format") != checkpoint_format)
+  const std::string format = in_.has_attribute("format") ? in_.attribute_string("format") : "";
+  if (format == "spoutflow-checkpoint-1")
+    throw IoError(path + ": a checkpoint of format 1 (spoutflow 0.1.0), which stored 2-D arrays in the memory layout of "
+                         "the backend that wrote it without recording it: it cannot be read safely; start the run again");
+  if (format != checkpoint_format)
     throw IoError(path + ": not a spoutflow checkpoint (format attribute is not " + checkpoint_format + ")");
   in_.verify();
+  const std::string order = in_.has_attribute("array_order") ? in_.attribute_string("array_order") : "(none)";
+  if (order != checkpoint_array_order)
+    throw IoError(path + ": array_order is " + order + ", this build reads " + checkpoint_array_order + " only");
   const std::string v = in_.attribute_string("version");
   if (v != version)
     throw IoError(path + ": written by spoutflow " + v + ", this is " + version +
@@ -25,6 +33,12 @@ CheckpointReader::CheckpointReader(const std::string& path, const std::string& s
   if (there != scene_text)
     throw IoError(path + ": from another scene: " + first_difference(scene_text, there) +
                   " (only run.duration, run.steps and [output] may change at a restart)");
+}
+
+std::string CheckpointReader::shape_text(const std::vector<std::size_t>& dims) {
+  std::string s;
+  for (const std::size_t d : dims) s += (s.empty() ? "" : " x ") + std::to_string(d);
+  return s.empty() ? "scalar" : s;
 }
 
 std::string first_difference(const std::string& here, const std::string& there) {

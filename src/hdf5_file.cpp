@@ -110,11 +110,14 @@ void H5Out::ensure_groups(const std::string& name) {
   }
 }
 
-void H5Out::write_raw(const std::string& name, std::int64_t type, const void* data, std::size_t n, std::size_t elem) {
+void H5Out::write_raw(const std::string& name, std::int64_t type, const void* data, const std::vector<std::size_t>& dims,
+                      std::size_t elem) {
   if (committed_) throw IoError(path_ + ": write of " + name + " after commit");
   ensure_groups(name);
-  const hsize_t dims[1] = {hsize_t(n)};
-  const Handle space{H5Screate_simple(1, dims, nullptr), H5Sclose};
+  std::vector<hsize_t> h(dims.begin(), dims.end());
+  std::size_t n = 1;
+  for (const std::size_t d : dims) n *= d;
+  const Handle space{H5Screate_simple(int(h.size()), h.data(), nullptr), H5Sclose};
   const Handle set{H5Dcreate2(file_, name.c_str(), hid_t(type), space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                    H5Dclose};
   if (set.id < 0) throw IoError(path_ + ": cannot create dataset " + name + " (exists already, or the disk is full)");
@@ -126,7 +129,12 @@ void H5Out::write_raw(const std::string& name, std::int64_t type, const void* da
 
 template <class T>
 void H5Out::write(const std::string& name, const T* data, std::size_t n) {
-  write_raw(name, native_type<T>(), data, n, sizeof(T));
+  write_raw(name, native_type<T>(), data, {n}, sizeof(T));
+}
+
+template <class T>
+void H5Out::write(const std::string& name, const T* data, std::size_t rows, std::size_t cols) {
+  write_raw(name, native_type<T>(), data, {rows, cols}, sizeof(T));
 }
 
 void H5Out::attribute(const std::string& name, const std::string& value) {
@@ -197,6 +205,17 @@ std::size_t H5In::extent(const std::string& name) const {
   const hssize_t n = H5Sget_simple_extent_npoints(space.id);
   if (n < 0) throw IoError(path_ + ": cannot read the size of dataset " + name);
   return std::size_t(n);
+}
+
+std::vector<std::size_t> H5In::shape(const std::string& name) const {
+  const Handle set{hid_t(dataset(name, -1)), H5Dclose};
+  const Handle space{H5Dget_space(set.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  if (rank < 0) throw IoError(path_ + ": cannot read the shape of dataset " + name);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0 && H5Sget_simple_extent_dims(space.id, dims.data(), nullptr) < 0)
+    throw IoError(path_ + ": cannot read the shape of dataset " + name);
+  return std::vector<std::size_t>(dims.begin(), dims.end());
 }
 
 std::string H5In::element_type(const std::string& name) const {
@@ -273,6 +292,7 @@ void H5In::verify() const {
 #define SPOUTFLOW_H5_TYPES(X) X(double) X(float) X(std::int64_t) X(std::int32_t) X(std::uint32_t) X(std::uint8_t) X(std::int8_t)
 #define SPOUTFLOW_H5_INSTANTIATE(T)                                                  \
   template void H5Out::write<T>(const std::string&, const T*, std::size_t);          \
+  template void H5Out::write<T>(const std::string&, const T*, std::size_t, std::size_t); \
   template std::vector<T> H5In::read<T>(const std::string&) const;
 SPOUTFLOW_H5_TYPES(SPOUTFLOW_H5_INSTANTIATE)
 #undef SPOUTFLOW_H5_INSTANTIATE

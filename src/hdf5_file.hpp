@@ -1,5 +1,5 @@
-// hdf5_file.hpp: the small part of HDF5 spoutflow uses (1-D datasets in groups, root
-// attributes), written atomically and read back with checked types, sizes and a content hash.
+// hdf5_file.hpp: the small part of HDF5 spoutflow uses (1-D and row-major 2-D datasets in groups,
+// root attributes), written atomically and read back with checked types, sizes and a content hash.
 //
 // Writes go to `<path>.tmp.<pid>` and are renamed over `path` only by commit(), so a failed or
 // interrupted write never leaves a truncated file or destroys the previous one (the file and the
@@ -28,6 +28,9 @@ class H5Out {
   void write(const std::string& name, const T* data, std::size_t n);
   template <class T>
   void write(const std::string& name, const std::vector<T>& v) { write(name, v.data(), v.size()); }
+  // A (rows, cols) dataset; `data` holds element (i, j) at i * cols + j (row-major, HDF5's order).
+  template <class T>
+  void write(const std::string& name, const T* data, std::size_t rows, std::size_t cols);
 
   void attribute(const std::string& name, const std::string& value);
   void attribute(const std::string& name, double value);
@@ -37,7 +40,8 @@ class H5Out {
   const std::string& path() const { return path_; }
 
  private:
-  void write_raw(const std::string& name, std::int64_t type, const void* data, std::size_t n, std::size_t elem);
+  void write_raw(const std::string& name, std::int64_t type, const void* data, const std::vector<std::size_t>& dims,
+                 std::size_t elem);
   void ensure_groups(const std::string& name);
   std::string path_, tmp_;
   std::int64_t file_ = -1;
@@ -56,7 +60,8 @@ class H5In {
 
   bool has(const std::string& name) const;
   bool has_attribute(const std::string& name) const;
-  std::size_t extent(const std::string& name) const;
+  std::size_t extent(const std::string& name) const;   // number of values (all dimensions)
+  std::vector<std::size_t> shape(const std::string& name) const;   // its dimensions, slowest first
   // "float64", "int32", "uint8", ... of a dataset (the names read<T>() mismatches report).
   std::string element_type(const std::string& name) const;
 

@@ -7,6 +7,11 @@ add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_pu
                test_lattice.cpp test_lattice_run.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# test_io.cpp reads checkpoints with the HDF5 C API itself, independently of H5In.
+find_package(HDF5 REQUIRED COMPONENTS C)
+target_include_directories(spoutflow_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(spoutflow_tests PRIVATE ${HDF5_C_LIBRARIES})
+target_compile_definitions(spoutflow_tests PRIVATE ${HDF5_C_DEFINITIONS})
 if("CUDA" IN_LIST Kokkos_DEVICES)
   # Discovery runs the binary after linking, and a CUDA binary needs a GPU: register it whole.
   add_test(NAME spoutflow_tests COMMAND spoutflow_tests)

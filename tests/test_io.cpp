@@ -1,8 +1,9 @@
 // test_io.cpp: HDF5 files (round trip, atomic replacement, damaged and truncated files),
-// particle and gas snapshots, checkpoint refusals, durable atomic writes and the removal of stale
-// temporary files.
+// particle and gas snapshots, checkpoint refusals, the checkpoint's array order, durable atomic
+// writes and the removal of stale temporary files.
 #include <catch2/catch.hpp>
 #include <fcntl.h>
+#include <hdf5.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "atomic_file.hpp"
@@ -279,6 +281,132 @@ TEST_CASE("An output folder that cannot be written fails before the run, naming 
   std::ofstream(file) << "x";
   const std::string m = message_of([&] { prepare_output_dir(file + "/out"); });
   CHECK(m.rfind(file + "/out: cannot create the output folder", 0) == 0);
+}
+
+namespace {
+
+// A dataset of a checkpoint as HDF5 itself reads it (the C API, not H5In): its dimensions and
+// its values in file order.
+template <class T>
+std::pair<std::vector<hsize_t>, std::vector<T>> raw_dataset(const std::string& path, const std::string& name, hid_t type) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(file >= 0);
+  const hid_t set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  REQUIRE(set >= 0);
+  const hid_t space = H5Dget_space(set);
+  std::vector<hsize_t> dims(std::size_t(H5Sget_simple_extent_ndims(space)));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  std::vector<T> values(std::size_t(H5Sget_simple_extent_npoints(space)));
+  const herr_t read = H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  H5Sclose(space);
+  H5Dclose(set);
+  H5Fclose(file);
+  REQUIRE(read >= 0);
+  return {dims, values};
+}
+
+// (i, j) -> a value no other element of the array has.
+std::int64_t cell_value(std::size_t i, std::size_t j) { return std::int64_t(100 * i + j + 1); }
+
+}  // namespace
+
+TEST_CASE("A checkpoint stores 2-D Views row-major whatever their layout, and reads them into any layout", "[io]") {
+  using Mem = Kokkos::DefaultExecutionSpace::memory_space;
+  const std::string path = scratch("layout-ckpt.h5");
+  const std::string text = scene_state_text(Scene{});
+  Kokkos::View<std::int64_t**, Kokkos::LayoutLeft, Kokkos::HostSpace> left("left", 3, 5);
+  Kokkos::View<double**, Kokkos::LayoutRight, Kokkos::HostSpace> right("right", 4, 2);
+  Kokkos::View<std::int64_t**, Mem> dev("dev", 6, 7);   // the backend's default layout
+  Kokkos::View<float* [3], Kokkos::LayoutRight, Mem> vec("vec", 4);
+  const auto dev_h = Kokkos::create_mirror_view(dev);
+  const auto vec_h = Kokkos::create_mirror_view(vec);
+  for (std::size_t i = 0; i < 7; ++i)
+    for (std::size_t j = 0; j < 7; ++j) {
+      if (i < 3 && j < 5) left(i, j) = cell_value(i, j);
+      if (i < 4 && j < 2) right(i, j) = 0.5 * double(cell_value(i, j));
+      if (i < 6) dev_h(i, j) = -cell_value(i, j);
+      if (i < 4 && j < 3) vec_h(i, j) = float(cell_value(i, j));
+    }
+  Kokkos::deep_copy(dev, dev_h);
+  Kokkos::deep_copy(vec, vec_h);
+  {
+    CheckpointWriter w(path, text, "1.2.3");
+    w.io("left", left);
+    w.io("right", right);
+    w.io("dev", dev);
+    w.io("vec", vec);
+    w.commit();
+  }
+
+  // on disk: (rows, cols) datasets, element (i, j) at i * cols + j
+  const auto [ldims, lraw] = raw_dataset<std::int64_t>(path, "state/left", H5T_NATIVE_INT64);
+  CHECK(ldims == std::vector<hsize_t>{3, 5});
+  const auto [ddims, draw] = raw_dataset<std::int64_t>(path, "state/dev", H5T_NATIVE_INT64);
+  CHECK(ddims == std::vector<hsize_t>{6, 7});
+  const auto [rdims, rraw] = raw_dataset<double>(path, "state/right", H5T_NATIVE_DOUBLE);
+  CHECK(rdims == std::vector<hsize_t>{4, 2});
+  const auto [vdims, vraw] = raw_dataset<float>(path, "state/vec", H5T_NATIVE_FLOAT);
+  CHECK(vdims == std::vector<hsize_t>{4, 3});
+  for (std::size_t i = 0; i < 6; ++i)
+    for (std::size_t j = 0; j < 7; ++j) {
+      INFO("(" << i << ", " << j << ")");
+      if (i < 3 && j < 5) CHECK(lraw[i * 5 + j] == cell_value(i, j));
+      if (i < 4 && j < 2) CHECK(rraw[i * 2 + j] == 0.5 * double(cell_value(i, j)));
+      CHECK(draw[i * 7 + j] == -cell_value(i, j));
+      if (i < 4 && j < 3) CHECK(vraw[i * 3 + j] == float(cell_value(i, j)));
+    }
+  const H5In in(path);
+  CHECK(in.attribute_string("array_order") == "row-major");
+
+  // back, each into the other layout (a LayoutLeft device View stands for a CUDA run's default)
+  CheckpointReader r(path, text, "1.2.3");
+  Kokkos::View<std::int64_t**, Kokkos::LayoutRight, Kokkos::HostSpace> left_back("left_back", 3, 5);
+  Kokkos::View<double**, Kokkos::LayoutLeft, Kokkos::HostSpace> right_back("right_back", 4, 2);
+  Kokkos::View<std::int64_t**, Kokkos::LayoutLeft, Mem> dev_back("dev_back", 6, 7);
+  Kokkos::View<float* [3], Kokkos::LayoutLeft, Mem> vec_back("vec_back", 4);
+  r.io("left", left_back);
+  r.io("right", right_back);
+  r.io("dev", dev_back);
+  r.io("vec", vec_back);
+  const auto dev_b = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), dev_back);
+  const auto vec_b = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vec_back);
+  for (std::size_t i = 0; i < 6; ++i)
+    for (std::size_t j = 0; j < 7; ++j) {
+      INFO("(" << i << ", " << j << ")");
+      if (i < 3 && j < 5) CHECK(left_back(i, j) == cell_value(i, j));
+      if (i < 4 && j < 2) CHECK(right_back(i, j) == 0.5 * double(cell_value(i, j)));
+      CHECK(dev_b(i, j) == -cell_value(i, j));
+      if (i < 4 && j < 3) CHECK(vec_b(i, j) == float(cell_value(i, j)));
+    }
+
+  // a transposed shape is refused, not read in the wrong order
+  Kokkos::View<std::int64_t**, Kokkos::HostSpace> transposed("transposed", 5, 3);
+  const std::string m = message_of([&] { r.io("left", transposed); });
+  CHECK(m == path + ": state/left has shape 3 x 5, this run has 5 x 3");
+}
+
+TEST_CASE("A checkpoint of format 1 or without its array order is refused, naming the file", "[io]") {
+  const std::string path = scratch("old-ckpt.h5");
+  const std::string text = scene_state_text(Scene{});
+  auto write_old = [&](const std::string& format, bool order) {
+    H5Out out(path);
+    out.attribute("format", format);
+    if (order) out.attribute("array_order", std::string("column-major"));
+    out.attribute("version", std::string("1.2.3"));
+    out.attribute("scene", text);
+    out.write("state/step", std::vector<std::int64_t>{7});
+    out.commit();
+  };
+  write_old("spoutflow-checkpoint-1", false);
+  const std::string m1 = message_of([&] { CheckpointReader r(path, text, "1.2.3"); });
+  CHECK(m1.rfind(path + ": a checkpoint of format 1 (spoutflow 0.1.0)", 0) == 0);
+  CHECK(m1.find("start the run again") != std::string::npos);
+  write_old("spoutflow-checkpoint-2", false);
+  CHECK(message_of([&] { CheckpointReader r(path, text, "1.2.3"); }) ==
+        path + ": array_order is (none), this build reads row-major only");
+  write_old("spoutflow-checkpoint-2", true);
+  CHECK(message_of([&] { CheckpointReader r(path, text, "1.2.3"); }) ==
+        path + ": array_order is column-major, this build reads row-major only");
 }
 
 namespace {
