@@ -261,6 +261,7 @@ TEST_CASE("A checkpoint is refused for another scene, version or format, naming 
     longer.duration = 10.0;
     longer.steps = 5;
     longer.sort_interval = 25;   // reorders the particles, changes nothing they do
+    longer.statistics.precision = 0.01;   // only sets when the summary warns
     longer.output_dir = "elsewhere";
     CHECK_NOTHROW(CheckpointReader(path, scene_state_text(longer), "1.2.3"));
   }
