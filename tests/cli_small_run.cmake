@@ -20,7 +20,8 @@ if(NOT stats1 STREQUAL stats2)
   message(FATAL_ERROR "statistics differ between 1 and 2 threads:\n--- 1 thread\n${stats1}\n--- 2 threads\n${stats2}")
 endif()
 # Every table of the statistics exists and is the same on 1 and 2 threads.
-foreach(table zones impacts vz_histogram profile_height profile_radius concentration cycle_time residence_time circulation)
+foreach(table zones impacts vz_histogram profile_height profile_radius concentration cycle_time residence_time circulation
+              timeseries)
   if(NOT EXISTS ${OUT}/t1/${table}.csv)
     message(FATAL_ERROR "no ${table}.csv in ${OUT}/t1")
   endif()
