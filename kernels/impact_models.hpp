@@ -55,12 +55,12 @@ struct ImpactOutcome {
 
 namespace detail {
 
-// Roughness draw budget: 3 uniform draws per try (two for Box-Muller, one for the azimuth),
-// at most rough_max_tries tries, so one impact uses draws draw0 .. draw0 + 47. The particle push
-// spaces the impacts of a particle-step 64 draws apart, so the ranges never overlap.
+// Roughness draw budget: 2 uniform draws per try (one Box-Muller pair: both tilts), at most
+// rough_max_tries tries, so one impact uses draws draw0 .. draw0 + 31. The particle push spaces
+// the impacts of a particle-step 64 draws apart, so the ranges never overlap.
 constexpr int rough_max_tries = 16;
-constexpr int rough_draws_per_try = 3;
-constexpr int rough_draw_budget = rough_max_tries * rough_draws_per_try;  // 48
+constexpr int rough_draws_per_try = 2;
+constexpr int rough_draw_budget = rough_max_tries * rough_draws_per_try;  // 32
 
 template <class Real>
 KOKKOS_INLINE_FUNCTION constexpr Real pi() { return Real(3.14159265358979323846); }
@@ -220,6 +220,38 @@ KOKKOS_INLINE_FUNCTION ImpactOutcome<Real> rebound(const WallModel<Real>& m, con
   return out;
 }
 
+// The impact plane of v on a wall of normal n: e_in along the incident tangential velocity (any
+// tangent for a normal impact), e_out = n x e_in across the plane.
+template <class Real>
+KOKKOS_INLINE_FUNCTION void impact_plane_basis(const Vec3<Real>& v, const Vec3<Real>& n, Vec3<Real>& e_in,
+                                               Vec3<Real>& e_out) {
+  const Vec3<Real> vt = v - n * dot(v, n);
+  const Real vt_mag = norm(vt);
+  Vec3<Real> t2;
+  tangent_basis(n, e_in, t2);
+  if (vt_mag > Real(0)) e_in = vt * (Real(1) / vt_mag);
+  e_out = cross(n, e_in);
+}
+
+// One Sommerfeld-Huber virtual-wall normal, before the shadow rule: the in-plane tilt g1 and the
+// out-of-plane tilt g2 are independent Normal(0, sigma) (one Box-Muller pair from draws d, d+1),
+// n' = cos g2 (cos g1 n + sin g1 e_in) + sin g2 e_out, so that n' seen in the impact plane is
+// tilted by exactly g1 and leans out of it by exactly g2. (One Normal(0, sigma) magnitude at a
+// uniform azimuth would leave the in-plane part a std of only sigma/sqrt2.)
+template <class Real>
+KOKKOS_INLINE_FUNCTION Vec3<Real> rough_normal(const Vec3<Real>& n, const Vec3<Real>& e_in, const Vec3<Real>& e_out,
+                                               Real sigma, const CounterRng& rng, std::uint64_t d) {
+  // 1 - u lies in (0, 1], so the log never sees 0 (computed in double so that a float build
+  // cannot round it to 0 either).
+  const Real u1 = Real(1.0 - rng.uniform(d));
+  const Real rad = sigma * kmath::sqrt(Real(-2) * kmath::log(u1));
+  const Real phase = Real(2) * pi<Real>() * Real(rng.uniform(d + 1));
+  const Real g1 = rad * kmath::cos(phase), g2 = rad * kmath::sin(phase);
+  const Real c2 = kmath::cos(g2);
+  const Vec3<Real> nt = (n * kmath::cos(g1) + e_in * kmath::sin(g1)) * c2 + e_out * kmath::sin(g2);
+  return nt * (Real(1) / norm(nt));  // unit to round-off
+}
+
 // resolve_impact, also returning the normal it used (the tilted one if the wall is rough and a
 // tilt was accepted, else n). Exposed for the statistical tests of the tilt distribution.
 template <class Real>
@@ -241,27 +273,16 @@ KOKKOS_INLINE_FUNCTION ImpactOutcome<Real> resolve_impact_with_normal(const Wall
 
   if (m.roughness_sigma > Real(0)) {
     // Sommerfeld & Huber, IJMF 25 (1999) 1457; Sommerfeld, IJMF 18 (1992) 905 (PHYSICS.md 2.5):
-    // the particle sees a virtual wall whose normal is tilted by dgamma ~ Normal(0, sigma) at a
-    // uniform azimuth psi about n: n' = cos(dgamma) n + sin(dgamma)(cos psi t1 + sin psi t2).
+    // the particle sees a virtual wall tilted by two independent Normal(0, sigma) angles, one in
+    // the impact plane and one across it (rough_normal()).
     // Shadow effect: a tilt the particle cannot hit (v.n' >= 0: the facet faces away, hidden
     // behind the roughness) or whose rebound would go into the true wall (v'.n < 0) is rejected
     // and resampled, with fresh draws, up to 16 times; then the untilted wall is used.
-    Vec3<Real> t1, t2;
-    tangent_basis(n, t1, t2);
+    Vec3<Real> e_in, e_out;
+    impact_plane_basis(v, n, e_in, e_out);
     for (int k = 0; k < rough_max_tries; ++k) {
       const std::uint64_t d = draw0 + std::uint64_t(rough_draws_per_try * k);
-      // Box-Muller; 1 - u lies in (0, 1], so the log never sees 0 (computed in double so that a
-      // float build cannot round it to 0 either).
-      const Real u1 = Real(1.0 - rng.uniform(d));
-      const Real u2 = Real(rng.uniform(d + 1));
-      const Real u3 = Real(rng.uniform(d + 2));
-      const Real gauss = kmath::sqrt(Real(-2) * kmath::log(u1)) * kmath::cos(Real(2) * pi<Real>() * u2);
-      const Real dgamma = m.roughness_sigma * gauss;
-      const Real psi = Real(2) * pi<Real>() * u3;
-      const Real sg = kmath::sin(dgamma);
-      const Real cp = kmath::cos(psi), sp = kmath::sin(psi);
-      Vec3<Real> nt = n * kmath::cos(dgamma) + (t1 * cp + t2 * sp) * sg;
-      nt = nt * (Real(1) / norm(nt));  // unit to round-off
+      const Vec3<Real> nt = rough_normal(n, e_in, e_out, m.roughness_sigma, rng, d);
       if (!(dot(v, nt) < Real(0))) continue;
       const ImpactOutcome<Real> out = rebound(m, v, omega, nt, radius);
       if (!(dot(out.v, n) >= Real(0))) continue;
@@ -286,7 +307,7 @@ KOKKOS_INLINE_FUNCTION ImpactOutcome<Real> resolve_impact_with_normal(const Wall
 // n: unit wall normal into the gas; radius: particle radius; rng/draw0: counter-based random
 // numbers for the roughness (draws draw0, draw0+1, ... are used; each impact of a particle-step
 // passes a different draw0). Guarantees v'.n >= 0 for the TRUE normal n.
-// Roughness uses at most detail::rough_draw_budget = 48 draws (draw0 .. draw0+47). A velocity
+// Roughness uses at most detail::rough_draw_budget = 32 draws (draw0 .. draw0+31). A velocity
 // with v.n >= 0 is returned unchanged (e_n = e_t = 1, theta = 0).
 template <class Real>
 KOKKOS_INLINE_FUNCTION ImpactOutcome<Real> resolve_impact(const WallModel<Real>& m, const Vec3<Real>& v,

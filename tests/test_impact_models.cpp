@@ -418,18 +418,20 @@ struct Stats {
 };
 
 // Independent Monte Carlo of the rough-wall rebound with a fixed (e_n, e_t) law, floor n = +z:
-// tilt ~ Normal(0, sigma) at a uniform azimuth, shadow rule (facet must face the particle, rebound
-// must leave the true wall), 16 tries, then the flat wall.
+// an in-plane tilt and an out-of-plane tilt, independent Normal(0, sigma) (Sommerfeld & Huber),
+// shadow rule (facet must face the particle, rebound must leave the true wall), 16 tries, then
+// the flat wall. The impact plane is the one of v and z (v has a tangential part here).
 Vec3<double> mc_rough_rebound(std::mt19937_64& g, const Vec3<double>& v, double sigma, double en, double et) {
   std::normal_distribution<double> N(0.0, sigma);
-  std::uniform_real_distribution<double> U(0.0, 2.0 * pi);
+  const Vec3<double> e_in = unit(Vec3<double>{v.x, v.y, 0.0});
+  const Vec3<double> e_out{-e_in.y, e_in.x, 0.0};   // z x e_in
   auto reflect = [&](const Vec3<double>& nn) {
     const double vn = dot(v, nn);
     return (v - nn * vn) * et - nn * (en * vn);
   };
   for (int k = 0; k < 16; ++k) {
-    const double dg = N(g), psi = U(g);
-    const Vec3<double> nn{std::sin(dg) * std::cos(psi), std::sin(dg) * std::sin(psi), std::cos(dg)};
+    const double g1 = N(g), g2 = N(g);
+    const Vec3<double> nn = (Vec3<double>{0, 0, std::cos(g1)} + e_in * std::sin(g1)) * std::cos(g2) + e_out * std::sin(g2);
     if (dot(v, nn) >= 0) continue;
     const Vec3<double> r = reflect(nn);
     if (r.z < 0) continue;
@@ -483,33 +485,58 @@ TEST_CASE("V10: Sommerfeld-Huber rough wall statistics", "[impact]") {
     CHECK(std::abs(lat.mean()) < 5 * lat.sd() / std::sqrt(double(N)));
   }
 
-  SECTION("normal incidence: the applied tilt is Normal(0, sigma) at a uniform azimuth") {
-    // At 90 deg the shadow rule rejects only tilts beyond 45 deg (4.5 sigma), so the applied tilt
-    // has the sampled distribution: |dgamma| half-normal, E[dgamma^2] = sigma^2.
+  SECTION("normal incidence: the applied in-plane and out-of-plane tilts are independent Normal(0, sigma)") {
+    // At 90 deg the shadow rule rejects only tilts beyond 45 deg (P = exp(-4.5^2/2) = 4e-5), so
+    // the applied tilts have the sampled distribution. With v along -z the plane basis is the
+    // tangent basis of +z: e_in = x, e_out = y, so g1 = atan2(n'.x, n'.z), g2 = asin(n'.y).
+    // (Changed with the two-angle draw: before, one Normal(0, sigma) magnitude at a uniform azimuth.)
     const Vec3<double> v{0, 0, -2.0};
     m.e_n = 1.0;
     m.e_t = 1.0;
-    Stats t2, c1, s1, c2;
+    Stats a1, a2, a12;
     int in1 = 0, in2 = 0;
     for (int i = 0; i < N; ++i) {
       const CounterRng rng(5, i, 17, 2);
       Vec3<double> nu;
       detail::resolve_impact_with_normal(m, v, {0, 0, 0}, n, 1e-3, rng, 0, nu);
-      const double tilt = std::acos(std::min(1.0, dot(nu, n)));
-      const double psi = std::atan2(nu.y, nu.x);
-      t2.add(tilt * tilt);
-      c1.add(std::cos(psi));
-      s1.add(std::sin(psi));
-      c2.add(std::cos(2 * psi));
-      in1 += tilt < sigma;
-      in2 += tilt < 2 * sigma;
+      const double g1 = std::atan2(nu.x, nu.z), g2 = std::asin(nu.y);
+      a1.add(g1);
+      a2.add(g2);
+      a12.add(g1 * g2);
+      in1 += std::abs(g1) < sigma;
+      in2 += std::abs(g2) < 2 * sigma;
     }
-    CHECK(std::sqrt(t2.mean()) == Approx(sigma).epsilon(0.01));
+    const double se_sd = sigma / std::sqrt(2.0 * N), se_mean = sigma / std::sqrt(double(N));
+    CHECK(std::abs(a1.sd() - sigma) < 5 * se_sd);
+    CHECK(std::abs(a2.sd() - sigma) < 5 * se_sd);
+    CHECK(std::abs(a1.mean()) < 5 * se_mean);
+    CHECK(std::abs(a2.mean()) < 5 * se_mean);
+    CHECK(std::abs(a12.mean()) < 5 * sigma * sigma / std::sqrt(double(N)));   // uncorrelated
     CHECK(in1 / double(N) == Approx(0.682689).margin(0.006));
     CHECK(in2 / double(N) == Approx(0.954500).margin(0.004));
-    CHECK(std::abs(c1.mean()) < 0.012);
-    CHECK(std::abs(s1.mean()) < 0.012);
-    CHECK(std::abs(c2.mean()) < 0.012);
+  }
+
+  SECTION("oblique incidence, before the shadow rule: the in-plane tilt has std sigma (issue 12.8)") {
+    // sigma = 0.197 rad: one magnitude at a uniform azimuth gave 0.1406 = sigma/sqrt2 in the plane.
+    const double s = 0.197;
+    const Vec3<double> v = incident(2.0, rad(30));
+    Vec3<double> e_in, e_out;
+    detail::impact_plane_basis(v, n, e_in, e_out);
+    CHECK(e_in.x == Approx(1.0).epsilon(1e-15));   // along the incident tangential velocity
+    CHECK(e_out.y == Approx(1.0).epsilon(1e-15));
+    Stats in_plane, out_plane;
+    int not_unit = 0;
+    for (int i = 0; i < N; ++i) {
+      const Vec3<double> nt = detail::rough_normal(n, e_in, e_out, s, CounterRng(3, i, 5, 2), 0);
+      in_plane.add(std::atan2(dot(nt, e_in), dot(nt, n)));
+      out_plane.add(std::asin(dot(nt, e_out)));
+      not_unit += std::abs(norm(nt) - 1.0) > 1e-12;
+    }
+    CHECK(not_unit == 0);
+    const double se_sd = s / std::sqrt(2.0 * N);   // 4.4e-4
+    CHECK(std::abs(in_plane.sd() - s) < 5 * se_sd);
+    CHECK(std::abs(out_plane.sd() - s) < 5 * se_sd);
+    CHECK(std::abs(in_plane.mean()) < 5 * s / std::sqrt(double(N)));
   }
 
   SECTION("determinism and independence of the draws") {
