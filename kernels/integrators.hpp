@@ -149,7 +149,8 @@ struct IntegratorExponentialMidpoint {
 // The friction direction is frozen over a segment (like u and lambda), which makes each case an
 // ordinary segment with a constant added acceleration: no sign flips, stable for any dt. Rolling
 // resistance and the friction torque about n (pivoting) are not modelled: a sphere is never held
-// still on a flat wall by a tangential force, it rolls.
+// still on a flat wall by a tangential force, it rolls. Held by a second wall in the same step
+// (a corner), the push keeps only the motion along the crease (Segment::crease).
 enum : int { spin_free = 0, spin_sliding = 1, spin_rolling = 2 };
 
 // How the angular velocity moves along the current segment (the push evaluates it at the

@@ -402,11 +402,14 @@ TEST_CASE("rest threshold is a speed: float and double bounce the same number of
 TEST_CASE("float and double: the same impacts per particle on the distributor and the same zone velocities",
           "[impact][contact][float]") {
   // The flagship with the analytic gas, 3000 cores for 0.75 s (0.25 s warm-up), in each precision.
-  // The runs start alike and part chaotically, so they differ by sampling noise only: zone means
+  // The runs start alike and may part, so they may differ by sampling noise only: zone means
   // within 4 standard errors of the difference, sqrt(2) std_vz / sqrt(particles in the zone) (a
   // bound: every particle is sampled many times); distributor impacts within 10 % (each landing
-  // is a burst of ~10 impacts, so ~sqrt(10/impacts) of noise, 2 % here). Before the rest speed,
-  // float's 2e-4 r contact tolerance ended landings after ~18.5 impacts against double's ~26.
+  // is a burst of ~13 impacts, so ~sqrt(13/impacts) of noise, 2 % here; measured 38 028 and
+  // 38 032). Before the rest speed, float's 2e-4 r contact tolerance ended landings after ~18.5
+  // impacts against double's ~26 (53 747 and 75 640 impacts here). Truncated particle-steps
+  // must be 0 in both: sliding into the vessel-distributor corner once exhausted double's
+  // impact budget (each re-contact a new impact) before the crease and re-contact rules.
   auto run = [](Precision prec) {
     Scene s = load_scene(std::string(SPOUTFLOW_SOURCE_DIR) + "/scenes/wurster_analytic.toml");
     s.precision = prec;
