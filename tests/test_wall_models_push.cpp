@@ -325,7 +325,7 @@ TEST_CASE("Coulomb contact, point mass: a core on the distributor under gas drag
   }
 }
 
-TEST_CASE("Coulomb contact with spin: sliding ends in rolling at 5/7 of the launch speed; drag rolls it, never holds it",
+TEST_CASE("Coulomb contact with spin: sliding ends in rolling at 5/7 of the launch speed, drag rolls it, never holds it",
           "[impact][contact]") {
   const double d = 1e-3, R = 0.5 * d;
   SECTION("no gas: v = v0 - mu g t while slipping, then rolling at (5/7) v0 with omega = n x v / R") {
