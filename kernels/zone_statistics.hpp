@@ -26,12 +26,14 @@ using ZoneSample = IntArray<zstat::size>;
 template <class Mem>
 using ZoneHistogram = Kokkos::View<std::int64_t**, Mem>;   // (num_zones, vz_bins), accumulated
 
+// An empty `hist` (the time series' warm-up samples) takes the moments only, no histogram.
 template <class Exec, class Real, class Mem>
 ZoneSample sample_zones(const Exec& exec, const ParticleStore<Real, Mem>& p, const SpoutBed<Real>& bed,
                         const ZoneHistogram<Mem>& hist) {
   const auto x = p.x, y = p.y, z = p.z, vz = p.vz;
   const auto status = p.status;
   compat::ScatterView<std::int64_t**, typename ZoneHistogram<Mem>::array_layout, Exec> scatter(hist);
+  const bool binned = hist.extent(0) > 0;
   ZoneSample out;
   auto kernel = KOKKOS_LAMBDA(const std::size_t i, ZoneSample& s) {
     if (status(i) != status_active) return;
@@ -40,6 +42,7 @@ ZoneSample sample_zones(const Exec& exec, const ParticleStore<Real, Mem>& p, con
     s.v[zstat::count + zn] += 1;
     s.v[zstat::vz_sum + zn] += to_fixed(w, zstat::vz_unit);
     s.v[zstat::vz2_sum + zn] += to_fixed(w * w, zstat::vz2_unit);
+    if (!binned) return;
     const double b = (double(w) + zstat::vz_range) / zstat::vz_bin;
     const int bin = b < 0 ? 0 : (b >= zstat::vz_bins - 2 ? zstat::vz_bins - 1 : 1 + int(b));
     auto acc = scatter.access();
@@ -47,8 +50,10 @@ ZoneSample sample_zones(const Exec& exec, const ParticleStore<Real, Mem>& p, con
   };
   Kokkos::parallel_reduce("spoutflow::sample_zones", Kokkos::RangePolicy<Exec>(exec, 0, p.size()), kernel,
                           IntArraySum<zstat::size, Kokkos::HostSpace>(out));
-  ZoneHistogram<Mem> target = hist;   // contribute() takes a non-const View; this copy shares the data
-  compat::contribute(target, scatter);
+  if (binned) {
+    ZoneHistogram<Mem> target = hist;   // contribute() takes a non-const View; this copy shares the data
+    compat::contribute(target, scatter);
+  }
   return out;
 }
 

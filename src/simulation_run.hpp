@@ -159,7 +159,6 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   const std::int64_t snap_every = opts.write_outputs ? cadence(s.snapshot_interval) : 0;
   const std::int64_t ckpt_every = opts.write_outputs ? cadence(s.checkpoint_interval) : 0;
   const SpoutBed<double> bed_host(s.geometry);
-  const ZoneHistogram<Mem> warm_hist("spoutflow::series::warm_hist", num_zones, zstat::vz_bins);
   std::optional<SnapshotSeries> snapshots;
   if (snap_every > 0) snapshots.emplace(s.output_dir, done);
   const std::string checkpoint_path = s.output_dir + "/checkpoint.h5";
@@ -233,9 +232,10 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
       Kokkos::fence();
       st.samples(0) += 1;
     }
-    // The time series samples the warm-up on the same cadence (into a histogram of its own,
-    // unread) and takes the tube crossings at the end of each row.
-    if (!measuring && step % every == warm_steps % every) series.add_sample(step, sample_zones(exec, p, zones, warm_hist));
+    // The time series samples the warm-up on the same cadence (moments only: no histogram) and
+    // takes the tube crossings at the end of each row.
+    if (!measuring && step % every == warm_steps % every)
+      series.add_sample(step, sample_zones(exec, p, zones, ZoneHistogram<Mem>()));
     if (step % series.row_steps == 0 || step == nsteps) series.record_crossings(step, st.events);
     stats_seconds += timer.seconds() - t0;
     if (snap_every > 0 && (step % snap_every == 0 || step == nsteps)) {
