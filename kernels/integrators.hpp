@@ -62,6 +62,15 @@ struct ExponentialSegment {
     const Real dn = dot(D, n);
     if (dn < Real(0)) D -= n * dn;
   }
+  // Held by two walls at once (a corner): only motion along their crease n1 x n2 is left.
+  KOKKOS_INLINE_FUNCTION void crease(const Vec3<Real>& n1, const Vec3<Real>& n2) {
+    Vec3<Real> e = cross(n1, n2);
+    const Real l = norm(e);
+    if (!(l > Real(0))) return;
+    e = e * (Real(1) / l);
+    v0 = e * dot(v0, e);
+    D = e * dot(D, e);
+  }
 };
 
 // Explicit Euler, the cheap baseline: x(t) = x0 + v0 t, v(t) = v0 + A t, A = lambda (u - v0) + a.
@@ -88,6 +97,14 @@ struct EulerSegment {
     const Real an = dot(A, n);
     if (an < Real(0)) A -= n * an;
   }
+  KOKKOS_INLINE_FUNCTION void crease(const Vec3<Real>& n1, const Vec3<Real>& n2) {
+    Vec3<Real> e = cross(n1, n2);
+    const Real l = norm(e);
+    if (!(l > Real(0))) return;
+    e = e * (Real(1) / l);
+    v0 = e * dot(v0, e);
+    A = e * dot(A, e);
+  }
 };
 
 // An integrator is a segment type and whether the gas is sampled at the start of the step
@@ -109,5 +126,121 @@ struct IntegratorExponentialMidpoint {
   static constexpr const char* name = "exponential-midpoint";
   static constexpr bool midpoint = true;
 };
+
+// ---------------------------------------------------------------------------------------------
+// Sustained (resting or sliding) wall contact: the constrained state the push enters when a
+// contact's normal speed is below the rest speed. The wall takes the normal velocity and the
+// normal forcing; its normal force per unit mass is N = -(lambda (u - v_t) + a).n > 0 (gravity and
+// drag pushing into the wall), and with a Coulomb coefficient mu the tangential force is:
+//  - point mass (no spin carried): kinetic -mu N v_t/|v_t| while sliding; when that would stop
+//    the particle within the step, it stops (the distance lost is below |v_t| T / 2 with
+//    |v_t| <= mu N T) and is held while the tangential driving force |F| = |lambda u_t + a_t|
+//    is at most mu N, else it slides from rest along F;
+//  - solid sphere carrying spin (I = (2/5) m R^2): kinetic -mu N s/|s| against the contact-point
+//    slip s = v_t - R omega x n, which it removes at (7/2) mu N (plus the other forcing), with
+//    the torque -(5/(2R)) n x f on omega; when the slip would end within the step the sticking
+//    impulse J = -(2/7) s (the one of the hard-sphere model, PHYSICS 2.4, with beta0 = 0) ends it
+//    now: it keeps the angular momentum about the contact point, so a sphere launched sliding at
+//    v0 without spin rolls on at exactly (5/7) v0. Rolling needs the friction
+//    f = -(2/7)(G_t + kappa v_t) (G: tangential forcing, kappa: the spin relaxation rate of the
+//    Stokes torque), held while |f| <= mu N: then dv_t/dt = (5/7)(lambda (u_t - v_t) + a_t) -
+//    (2/7) kappa v_t, an exponential segment with rate (5 lambda + 2 kappa)/7, and
+//    omega = (omega.n) n e^-kappa t + n x v_t / R. Beyond the limit the sphere slides along G.
+// The friction direction is frozen over a segment (like u and lambda), which makes each case an
+// ordinary segment with a constant added acceleration: no sign flips, stable for any dt. Rolling
+// resistance and the friction torque about n (pivoting) are not modelled: a sphere is never held
+// still on a flat wall by a tangential force, it rolls. Held by a second wall in the same step
+// (a corner), the push keeps only the motion along the crease (Segment::crease).
+enum : int { spin_free = 0, spin_sliding = 1, spin_rolling = 2 };
+
+// How the angular velocity moves along the current segment (the push evaluates it at the
+// segment's end or at an impact on it).
+template <class Real>
+struct SpinPath {
+  Vec3<Real> w0{}, c{}, n{};   // omega at the segment start; c: constant friction torque / I; n: wall normal
+  Real kappa = 0, inv_r = 0;   // spin relaxation rate (1/s); 1/R
+  int mode = spin_free;
+  // v: the particle velocity at t (rolling ties omega to it).
+  KOKKOS_INLINE_FUNCTION Vec3<Real> at(Real t, const Vec3<Real>& v) const {
+    const Real decay = kmath::exp(-kappa * t);
+    if (mode == spin_rolling) return n * (dot(w0, n) * decay) + cross(n, v) * inv_r;
+    Vec3<Real> w = w0 * decay;
+    if (mode == spin_sliding) {
+      Real p1, p2;
+      phi12(kappa * t, p1, p2);
+      w += c * (t * p1);   // d omega/dt = -kappa omega + c
+    }
+    return w;
+  }
+};
+
+template <class Segment, class Real>
+KOKKOS_INLINE_FUNCTION Segment constrained_segment(const Vec3<Real>& x, const Vec3<Real>& v, const Vec3<Real>& u,
+                                                   const Vec3<Real>& a, Real lambda, const Vec3<Real>& n) {
+  Segment s(x, v, u, a, lambda);
+  s.constrain(n);
+  return s;
+}
+
+// The segment of a particle in sustained contact with a wall of unit normal n and Coulomb
+// coefficient mu (0: frictionless), over at most T seconds, from x with velocity v; u, a, lambda
+// as for free flight. With Rotation, spin.w0, spin.kappa and spin.inv_r hold the spin at x, its
+// relaxation rate and 1/R on entry; spin is left describing omega along the returned segment.
+template <bool Rotation, class Segment, class Real>
+KOKKOS_INLINE_FUNCTION Segment contact_segment(const Vec3<Real>& x, const Vec3<Real>& v, const Vec3<Real>& n,
+                                               const Vec3<Real>& u, const Vec3<Real>& a, Real lambda, Real mu, Real T,
+                                               SpinPath<Real>& spin) {
+  const Vec3<Real> zero{Real(0), Real(0), Real(0)};
+  Vec3<Real> vt = v - n * dot(v, n);
+  const Real muN = mu * kmath::max(-dot(lambda * (u - vt) + a, n), Real(0));
+  spin.mode = spin_free;
+  if (!(muN > Real(0))) return constrained_segment<Segment>(x, vt, u, a, lambda, n);
+  if (!Rotation) {
+    const Real s = norm(vt);
+    if (s > Real(0)) {
+      const Segment seg = constrained_segment<Segment>(x, vt, u, a + vt * (-muN / s), lambda, n);
+      if (dot(seg.velocity(T), vt) > Real(0)) return seg;   // still sliding forward at the end
+    }
+    Vec3<Real> F = lambda * u + a;   // tangential driving force at rest, per unit mass
+    F -= n * dot(F, n);
+    const Real Fm = norm(F);
+    if (Fm <= muN) return Segment(x, zero, zero, zero, Real(0));   // static friction holds it
+    return constrained_segment<Segment>(x, zero, u, a + F * (-muN / Fm), lambda, n);
+  }
+  const Real r = Real(1) / spin.inv_r, kappa = spin.kappa;
+  Vec3<Real> w = spin.w0;
+  const Vec3<Real> slip = vt - cross(w, n) * r;
+  const Real s = norm(slip);
+  if (s > Real(0)) {
+    const Vec3<Real> f = slip * (-muN / s);
+    const Segment seg = constrained_segment<Segment>(x, vt, u, a + f, lambda, n);
+    Real p1, p2;
+    phi12(kappa * T, p1, p2);
+    // slip at T: v_t(T) - R omega(T) x n, omega(T) x n = (omega x n) e^-kappa T - (5/(2R)) f T phi1
+    const Vec3<Real> slip_T = seg.velocity(T) - cross(w, n) * (r * kmath::exp(-kappa * T)) + f * (Real(2.5) * T * p1);
+    if (dot(slip_T, slip) > Real(0)) {   // still slipping the same way at the end
+      spin.mode = spin_sliding;
+      spin.c = cross(n, f) * (Real(-2.5) * spin.inv_r);
+      return seg;
+    }
+    const Vec3<Real> J = slip * Real(-2.0 / 7.0);   // the slip ends within the step: end it now
+    vt += J;
+    w -= cross(n, J) * (Real(2.5) * spin.inv_r);
+    spin.w0 = w;
+  }
+  Vec3<Real> H = lambda * (u - vt) + a;
+  H = H - n * dot(H, n) + vt * kappa;
+  const Real Hm = norm(H);
+  if (Real(2.0 / 7.0) * Hm <= muN) {   // friction can keep it rolling
+    spin.mode = spin_rolling;
+    spin.n = n;
+    return constrained_segment<Segment>(x, vt, u, a * Real(5.0 / 7.0) - u * (Real(2.0 / 7.0) * kappa),
+                                        (Real(5) * lambda + Real(2) * kappa) / Real(7), n);
+  }
+  const Vec3<Real> f = H * (-muN / Hm);   // slip starts along H
+  spin.mode = spin_sliding;
+  spin.c = cross(n, f) * (Real(-2.5) * spin.inv_r);
+  return constrained_segment<Segment>(x, vt, u, a + f, lambda, n);
+}
 
 }  // namespace spoutflow

@@ -7,6 +7,9 @@
 // trace still advances by that fraction (far less than any wall thickness, so no wall can be
 // crossed unseen). A step ending in a wall is bisected to the contact time, the wall model turns
 // the velocity, and a new segment starts from the contact point for the rest of the step.
+// A contact slower than rest_speed (normal speed in or out, m/s, the same in float and double)
+// against a forcing into the wall is sustained: the particle rests, slides or rolls on the wall
+// with the wall's Coulomb friction (contact_segment, integrators.hpp).
 // A bounded number of impacts and trace steps per particle-step keeps the loop finite; a
 // particle out of budget stays at its last safe point (counted as `truncated`). Every position
 // stored satisfies phi(x) >= r, evaluated with the same Real the kernel uses.
@@ -35,6 +38,7 @@ struct PushParams {
   std::uint64_t seed = 0;  // with the particle id and step, keys the random numbers of rough walls
   std::uint64_t step = 0;
   Real contact_tol = Real(1e-6);   // contact located to this fraction of the radius
+  Real rest_speed = Real(0.01);    // m/s: a contact slower than this (normal speed, in or out) rests or slides
   Real min_advance = Real(0.2);    // least trace advance, as a fraction of the radius
   int max_impacts = 32;            // impacts resolved per particle-step
   int max_trace = 512;             // SDF evaluations per particle-step
@@ -87,11 +91,12 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
     }
     // Spin relaxes by the Stokes torque T = pi mu d^3 (Omega_f - omega) (PHYSICS 3, low Re_r),
     // i.e. at the rate (10/3)/tau_p; the analytic fields carry no vorticity (Omega_f = 0).
-    Vec3<Real> w{Real(0), Real(0), Real(0)};
-    Real spin_rate = Real(0);
+    // spin.w0 is omega at the start of the current segment; spin.at(t, v) is omega along it.
+    SpinPath<Real> spin;
     if (Rotation) {
-      w = {wx(i), wy(i), wz(i)};
-      spin_rate = Drag::has_fluid ? Real(10.0 / 3.0) * inv_tau_p : Real(0);
+      spin.w0 = {wx(i), wy(i), wz(i)};
+      spin.kappa = Drag::has_fluid ? Real(10.0 / 3.0) * inv_tau_p : Real(0);
+      spin.inv_r = Real(1) / r;
     }
 
     Segment seg(xs, v, u, P.accel, lambda);
@@ -117,15 +122,22 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
       }
       const Real tol = P.contact_tol * r;
       const Real min_adv = P.min_advance * r;
+      // The wall the particle is held against (sustained contact), if any: a second wall met while
+      // held makes a crease; the same wall met again (sliding on a curved wall) is no new impact.
+      bool held = false;
+      Vec3<Real> n_held{Real(0), Real(0), Real(1)};
       if (g <= tol) {
         // Already in contact (left there by the previous step): a particle resting or sliding on
         // the wall continues on it without re-detecting the contact by bisection.
         const SdfHit<Real> hit = bed.query(xs);
         const Real vn = dot(v, hit.n), fn = seg.normal_forcing(hit.n);
-        if (fn < Real(0) && vn <= Real(0) && vn * vn <= Real(-2) * fn * tol) {
-          seg.constrain(hit.n);
+        if (fn < Real(0) && kmath::abs(vn) <= P.rest_speed) {
+          seg = contact_segment<Rotation, Segment>(xs, v, hit.n, u, P.accel, lambda, walls.contact_friction(hit.face),
+                                                   remaining, spin);
           t.v[tally::resting] += 1;
           vmax = seg.max_speed(remaining);
+          held = true;
+          n_held = hit.n;
         }
       }
       int n_impacts = 0, n_trace = 0;
@@ -150,19 +162,20 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         const SdfHit<Real> hit = bed.query(seg.position(tb));
         const Vec3<Real> va = seg.velocity(ta);
         const Real vn = dot(va, hit.n);
-        if (Rotation) w = w * kmath::exp(-spin_rate * ta);
+        if (Rotation) spin.w0 = spin.at(ta, va);
+        spin.mode = spin_free;
         remaining -= ta;
         ts = Real(0);
-        // A contact whose normal speed could not lift the particle above the contact tolerance
-        // against the normal forcing is resting or sliding, not an impact (no Zeno bouncing).
+        // A contact slower than the rest speed against a normal forcing into the wall is resting
+        // or sliding, not an impact (no Zeno bouncing): the same physical speed in float and double.
         const Real fn = dot(lambda * (u - va) + P.accel, hit.n);   // normal forcing, same ODE for every integrator
-        const bool resting_in = vn >= Real(0) || (fn < Real(0) && vn * vn <= Real(-2) * fn * tol);
+        const bool resting_in = vn >= Real(0) || (fn < Real(0) && -vn <= P.rest_speed);
         Vec3<Real> vnew = va;
         if (!resting_in) {
           const CounterRng rng(P.seed, id(i), P.step, /*stream: walls*/ 2);
-          const ImpactOutcome<Real> out = walls.impact(va, w, hit.n, hit.face, r, rng, std::uint64_t(64 * n_impacts));
+          const ImpactOutcome<Real> out = walls.impact(va, spin.w0, hit.n, hit.face, r, rng, std::uint64_t(64 * n_impacts));
           vnew = out.v;
-          if (Rotation) w = out.omega;
+          if (Rotation) spin.w0 = out.omega;
           rec.record(hit.face, bed.zone(xs), -vn, out.theta, out.e_n, out.e_t);
           t.v[tally::impacts] += 1;
           impacts(i) += 1;
@@ -171,12 +184,19 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         seg = Segment(xs, vnew, u, P.accel, lambda);
         const Real vn_out = dot(vnew, hit.n);
         const Real fn_out = seg.normal_forcing(hit.n);
-        if (resting_in || (fn_out < Real(0) && vn_out * vn_out <= Real(-2) * fn_out * tol)) {
-          seg.constrain(hit.n);
+        const bool again = resting_in && held;   // still held: a re-contact, bounded by max_trace alone
+        if (resting_in || (fn_out < Real(0) && vn_out <= P.rest_speed)) {
+          seg = contact_segment<Rotation, Segment>(xs, vnew, hit.n, u, P.accel, lambda, walls.contact_friction(hit.face),
+                                                   remaining, spin);
+          if (again && dot(hit.n, n_held) < Real(0.99)) seg.crease(n_held, hit.n);
           t.v[tally::resting] += 1;
+          held = true;
+          n_held = hit.n;
+        } else {
+          held = false;
         }
         vmax = seg.max_speed(remaining);
-        if (++n_impacts > P.max_impacts) { truncated = true; break; }
+        if (!again && ++n_impacts > P.max_impacts) { truncated = true; break; }
       }
       t_end = truncated ? ts : remaining;
       vend = seg.velocity(t_end);
@@ -196,7 +216,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
     clearance(i) = g_end > Real(0) ? float(g_end) * (1.0f - 1e-6f) : 0.0f;   // rounded down: still a bound
     trk(i, xs);   // statistics hook on the end-of-step position (run_statistics.hpp; a no-op by default)
     if (Rotation) {
-      w = w * kmath::exp(-spin_rate * t_end);
+      const Vec3<Real> w = spin.at(t_end, vend);
       wx(i) = w.x; wy(i) = w.y; wz(i) = w.z;
     }
   };

@@ -19,6 +19,9 @@ struct FixedRestitution {
     const Vec3<Real> vt = v - n * vn;
     return vt * e_t[wall] - n * (e_n[wall] * vn);
   }
+  // Sustained contact is frictionless: fixed e_n, e_t describe impacts only, and an e_t applied
+  // per impact has no limit as the impacts of a sliding particle merge (no force to take from it).
+  KOKKOS_INLINE_FUNCTION Real contact_friction(int /*wall*/) const { return Real(0); }
   KOKKOS_INLINE_FUNCTION ImpactOutcome<Real> impact(const Vec3<Real>& v, const Vec3<Real>& omega, const Vec3<Real>& n,
                                                     int wall, Real /*radius*/, const CounterRng&, std::uint64_t) const {
     const Real vn = dot(v, n);
@@ -35,6 +38,12 @@ struct WallModelSet {
                                                     int w, Real radius, const CounterRng& rng,
                                                     std::uint64_t draw0) const {
     return resolve_impact(wall[w], v, omega, n, radius, rng, draw0);
+  }
+  // Coulomb mu of sustained contact (integrators.hpp): the impact law's mu_w where the wall has one
+  // (the friction law: the sliding limit of its impacts is Coulomb with that mu), else 0 (the
+  // angle and fixed e_t laws describe impacts only: frictionless, as FixedRestitution).
+  KOKKOS_INLINE_FUNCTION Real contact_friction(int w) const {
+    return wall[w].tangential == TangentialLaw::friction ? wall[w].friction : Real(0);
   }
   bool any_rotation() const {
     for (const auto& m : wall)

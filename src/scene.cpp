@@ -489,6 +489,7 @@ const std::vector<Section>& schema() {
              real("warmup", at_least(0.0), "s", SCENE_FIELD(warmup)),
              real("sample_interval", above(0.0), "s", SCENE_FIELD(sample_interval)),
              integer("sort_interval", between(0.0, 1e9), SCENE_FIELD(sort_interval)),
+             real("rest_speed", above(0.0).upto(1.0), "m/s", SCENE_FIELD(rest_speed)),
          }},
         {"gas",
          {

@@ -96,6 +96,7 @@ struct Scene {
   double warmup = 0.0;              // s of simulated time before statistics are sampled
   double sample_interval = 1e-3;    // s between statistics samples
   std::int64_t sort_interval = 0;   // steps between sorts of the particles by gas-lattice cell (0: never; particle_sort.hpp)
+  double rest_speed = 0.01;         // m/s: a wall contact slower than this rests or slides (integrators.hpp)
 
   // [gas]
   GasKind gas = GasKind::analytic;

@@ -44,6 +44,7 @@ PushParams<Real> push_params(const Scene& s) {
   p.particle_density = Real(s.density);
   p.fluid = {Real(s.gas_density), Real(s.gas_viscosity)};
   p.contact_tol = default_contact_tol<Real>();
+  p.rest_speed = Real(s.rest_speed);
   p.seed = s.seed;
   return p;
 }

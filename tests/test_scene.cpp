@@ -120,6 +120,7 @@ precision = "float"
 integrator = "euler"
 warmup = 0.01
 sample_interval = 5e-4
+rest_speed = 0.02
 
 [gas]
 model = "quiescent"
@@ -182,6 +183,7 @@ dir = "out/run 1"
   CHECK(s.integrator == IntegratorKind::euler);
   CHECK(s.warmup == Approx(0.01));
   CHECK(s.sample_interval == Approx(5e-4));
+  CHECK(s.rest_speed == Approx(0.02));
   CHECK(s.total_steps() == 1000);
 
   CHECK(s.gas == GasKind::quiescent);
@@ -242,6 +244,7 @@ TEST_CASE("an empty scene keeps the defaults of scene.hpp", "[scene]") {
   CHECK(s.region_z_max == 0.0);
   CHECK(s.walls[wall_vessel].e_n == d.walls[wall_vessel].e_n);
   CHECK(s.output_dir == d.output_dir);
+  CHECK(s.rest_speed == 0.01);   // m/s, README "Sustained contact"
   CHECK(s.total_steps() == 10000);
   CHECK_NOTHROW(validate_scene(d));
 }
@@ -348,6 +351,10 @@ TEST_CASE("bad scenes are rejected with file:line, key and what is allowed", "[s
         "must be < the simulated time steps * dt = 0.01 s"}},
       {"sample interval below dt", "[run]\ndt = 1e-3\nsample_interval = 1e-4\n",
        {"bad.toml:3:1: run.sample_interval = 0.0001, run.dt = 0.001: sample_interval must be >= dt"}},
+      {"zero rest speed", "[run]\nrest_speed = 0\n",
+       {"bad.toml:2:1: run.rest_speed = 0: must be > 0 and <= 1 (m/s)"}},
+      {"rest speed too high", "[run]\nrest_speed = 2.5\n",
+       {"bad.toml:2:1: run.rest_speed = 2.5: must be > 0 and <= 1 (m/s)"}},
       {"negative sort interval", "[run]\nsort_interval = -5\n",
        {"bad.toml:2:1: run.sort_interval = -5: must be >= 0 and <= 1000000000"}},
       {"sorting more particles than BinSort counts", "[run]\nsort_interval = 10\n[particles]\ncount = 3000000000\n",

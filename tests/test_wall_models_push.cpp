@@ -1,11 +1,15 @@
 // test_wall_models_push.cpp: the impact models inside the push kernel: the statistics recorder
 // on synthetic impacts, no leaks with every model at huge time steps, total kinetic energy with
-// friction and spin, resting on the distributor, and determinism with rough walls.
+// friction and spin, resting on the distributor, and determinism with rough walls; sustained
+// contact against closed forms (Coulomb sliding and holding, sliding to rolling), the rest speed's
+// bounces per landing, and float against double on the flagship.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 #include "push_harness.hpp"
+#include "scene.hpp"
+#include "simulation.hpp"
 #include "zone_statistics.hpp"
 
 using namespace spoutflow;
@@ -215,3 +219,229 @@ TEST_CASE("rough walls: the same particles on 1 thread (Serial) and 2 threads (O
   CHECK(impacts > 1000);
 }
 #endif
+
+// ---------------------------------------------------------------------------------------------
+// Sustained contact (integrators.hpp contact_segment): Coulomb friction while resting or sliding
+// on the distributor, against closed-form solutions written out here. A 1 mm glass core sits on
+// the distributor (z = r, in the gap under the tube, n = +z), gravity g along -z gives N/m = g;
+// a uniform gas along -x with Stokes drag (lambda = 18 mu/(rho_p d^2), constant) drives it.
+
+namespace {
+
+constexpr double g_acc = 9.81;
+
+struct ContactRun {
+  std::vector<double> x, vx, wy;   // per step, after it
+};
+
+template <class Real = double>
+ContactRun slide(double mu, double u, double v0, double d, double dt, int steps, bool spin, bool stokes = true) {
+  const double x0 = 0.07;
+  WallModel<Real> m{};
+  m.normal = NormalLaw::fixed;
+  m.tangential = TangentialLaw::friction;
+  m.e_n = Real(0.7);
+  m.friction = Real(mu);
+  WallModelSet<Real> walls{};
+  for (auto& w : walls.wall) w = m;
+  const SpoutBed<Real> bed(SpoutBedParams{});
+  const UniformGas<Real> gas{{Real(u), Real(0), Real(0)}};
+  ParticleStore<Real> p(1, spin);
+  // on the plate within the contact tolerance, clear of the SDF's rounding: z = r (1 + tol/2)
+  const double z0 = 0.5 * d * (1.0 + 0.5 * double(default_contact_tol<Real>()));
+  load(p, std::vector<HostParticle<Real>>{{{Real(x0), Real(0), Real(z0)}, {Real(v0), Real(0), Real(0)}, Real(d)}});
+  auto prm = params<Real>(dt, {0, 0, -g_acc});
+  ContactRun out;
+  for (int s = 0; s < steps; ++s) {
+    prm.step = std::uint64_t(s);
+    if (stokes) push_particles(Exec(), p, bed, gas, DragStokes{}, IntegratorExponential{}, walls, prm);
+    else push_particles(Exec(), p, bed, gas, DragNone{}, IntegratorExponential{}, walls, prm);
+    const auto st = read(p);
+    INFO("step " << s << ": x " << st.p[0].x.x << " " << st.p[0].x.z << ", v " << st.p[0].v.x << " " << st.p[0].v.z);
+    REQUIRE(st.status[0] == status_active);
+    REQUIRE(st.impacts[0] == 0u);   // it never leaves the plate: no impacts, only contact
+    out.x.push_back(double(st.p[0].x.x));
+    out.vx.push_back(double(st.p[0].v.x));
+    CHECK(double(st.p[0].x.z) == double(Real(z0)));   // it slides on the plate, neither sinking nor lifting
+    CHECK(std::abs(double(st.p[0].v.z)) < 1e-12);
+    if (spin) {
+      auto wy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.wy);
+      out.wy.push_back(double(wy(0)));
+    }
+  }
+  return out;
+}
+
+double stokes_rate(double d) { return 18.0 * 1.81e-5 / (2500.0 * d * d); }
+
+}  // namespace
+
+TEST_CASE("Coulomb contact, point mass: a core on the distributor under gas drag slides, decelerates or holds",
+          "[impact][contact]") {
+  const double d = 1e-3, lam = stokes_rate(d), dt = 1e-3;   // lambda = 0.13 /s
+  SECTION("mu g < lambda |u|: slides from rest, v -> u + mu g / lambda (kinetic friction against the motion)") {
+    const double mu = 0.01, u = -1.0;   // lambda |u| = 0.130 > mu g = 0.0981
+    const auto r = slide(mu, u, 0.0, d, dt, 100, false);
+    const double vterm = u + mu * g_acc / lam;   // -0.2472 m/s
+    for (int s : {0, 9, 49, 99}) {
+      const double t = dt * (s + 1);
+      INFO("t = " << t);
+      CHECK(r.vx[s] == Approx(vterm * (1 - std::exp(-lam * t))).epsilon(1e-9));
+      CHECK(r.x[s] - 0.07 == Approx(vterm * (t - (1 - std::exp(-lam * t)) / lam)).epsilon(1e-8));
+    }
+  }
+  SECTION("lambda |u| < mu g: static friction holds it, bit for bit") {
+    const auto r = slide(0.3, -1.0, 0.0, d, dt, 100, false);   // 0.130 < 2.94 m/s^2
+    for (std::size_t s = 0; s < r.x.size(); ++s) {
+      CHECK(r.x[s] == 0.07);
+      CHECK(r.vx[s] == 0.0);
+    }
+  }
+  SECTION("launched at 0.1 m/s against mu g: decelerates as dv/dt = lambda (u - v) + mu g, stops, then holds") {
+    const double mu = 0.3, u = -1.0, v0 = -0.1;
+    const auto r = slide(mu, u, v0, d, dt, 100, false);
+    const double vinf = u + mu * g_acc / lam;   // friction along +x while it moves along -x
+    const double t_stop = std::log((vinf - v0) / vinf) / lam;   // 0.0346 s
+    const double x_stop = vinf * t_stop + (v0 - vinf) * (1 - std::exp(-lam * t_stop)) / lam;
+    for (int s : {4, 19, 29}) {
+      const double t = dt * (s + 1);
+      INFO("t = " << t);
+      CHECK(r.vx[s] == Approx(vinf + (v0 - vinf) * std::exp(-lam * t)).epsilon(1e-9));
+    }
+    // stopped within the step that reaches t_stop, up to |v| dt/2 <= mu g dt^2 short of x_stop
+    for (std::size_t s = std::size_t(std::ceil(t_stop / dt)); s < r.x.size(); ++s) {
+      CHECK(r.vx[s] == 0.0);
+      CHECK(r.x[s] == r.x.back());
+    }
+    CHECK(r.x.back() - 0.07 == Approx(x_stop).margin(mu * g_acc * dt * dt));
+  }
+  SECTION("float: the same hold and the same sliding velocity to float accuracy") {
+    const auto hold = slide<float>(0.3, -1.0, 0.0, d, dt, 50, false);
+    CHECK(hold.x.back() == double(0.07f));
+    CHECK(hold.vx.back() == 0.0);
+    const auto sl = slide<float>(0.01, -1.0, 0.0, d, dt, 100, false);
+    const double vterm = -1.0 + 0.01 * g_acc / lam;
+    CHECK(sl.vx.back() == Approx(vterm * (1 - std::exp(-lam * 0.1))).epsilon(1e-4));
+  }
+}
+
+TEST_CASE("Coulomb contact with spin: sliding ends in rolling at 5/7 of the launch speed, drag rolls it, never holds it",
+          "[impact][contact]") {
+  const double d = 1e-3, R = 0.5 * d;
+  SECTION("no gas: v = v0 - mu g t while slipping, then rolling at (5/7) v0 with omega = n x v / R") {
+    // A solid sphere launched at v0 without spin: the kinetic friction mu g slows v and spins it up,
+    // d(omega_y)/dt = -(5/(2R)) mu g; the slip v - R omega_y ends at t_s = 2 v0 / (7 mu g).
+    const double mu = 0.3, v0 = -0.1, dt = 1e-4;
+    const double t_s = 2 * std::abs(v0) / (7 * mu * g_acc);   // 9.71 ms
+    const auto r = slide(mu, 0.0, v0, d, dt, 200, true, /*stokes*/ false);
+    for (int s : {9, 49, 89}) {
+      const double t = dt * (s + 1);
+      INFO("sliding, t = " << t);
+      REQUIRE(t < t_s);
+      CHECK(r.vx[s] == Approx(v0 + mu * g_acc * t).epsilon(1e-10));
+      CHECK(r.wy[s] == Approx(-2.5 * mu * g_acc * t / R).epsilon(1e-10));
+    }
+    for (int s : {99, 150, 199}) {
+      INFO("rolling, step " << s);
+      CHECK(r.vx[s] == Approx(5.0 / 7.0 * v0).epsilon(1e-12));
+      CHECK(r.wy[s] == Approx(5.0 / 7.0 * v0 / R).epsilon(1e-12));   // omega_y = v_x / R (n x v / R)
+    }
+    // distance: the slipping parabola to t_s, then (5/7) v0; the slip's end is placed at a step end
+    const double T = 200 * dt;
+    const double x_exact = v0 * t_s + 0.5 * mu * g_acc * t_s * t_s + 5.0 / 7.0 * v0 * (T - t_s);
+    CHECK(r.x.back() - 0.07 == Approx(x_exact).margin(std::abs(v0) * dt));
+  }
+  SECTION("uniform gas, Stokes drag and Stokes spin torque: rolls from rest towards (3/7) u at the rate (5/3) lambda") {
+    // Rolling (v = R omega_y) with dv/dt = lambda (u - v) + f and (2/5) R^2 d(omega)/dt =
+    // -(2/5) R^2 kappa omega - R f, kappa = (10/3) lambda: (7/5) dv/dt = lambda u - (lambda + 2 kappa/5) v,
+    // so v = (3/7) u (1 - exp(-(5/3) lambda t)). The friction needed, at most (4/7) lambda |u| =
+    // 1.5 m/s^2, stays below mu g = 2.94: it rolls, where a point mass is held (lambda |u| = 2.6 < mu g).
+    const double dd = 1e-4, lam = stokes_rate(dd), u = -0.2, dt = 1e-3;   // lambda = 13.0 /s
+    const auto r = slide(0.3, u, 0.0, dd, dt, 100, true);
+    for (int s : {9, 49, 99}) {
+      const double t = dt * (s + 1);
+      INFO("t = " << t);
+      CHECK(r.vx[s] == Approx(3.0 / 7.0 * u * (1 - std::exp(-5.0 / 3.0 * lam * t))).epsilon(1e-9));
+      CHECK(r.wy[s] == Approx(r.vx[s] / (0.5 * dd)).epsilon(1e-12));
+    }
+    const auto held = slide(0.3, u, 0.0, dd, dt, 20, false);   // the same core without spin: held
+    CHECK(held.x.back() == 0.07);
+  }
+}
+
+TEST_CASE("rest threshold is a speed: float and double bounce the same number of times per landing",
+          "[impact][contact][float]") {
+  // A ball dropped from h0 meets the plate at v0 = sqrt(2 g h0), then at e^k v0: the impacts
+  // resolved are those with e^k v0 > rest_speed (the last rebound, below it, ends in contact):
+  // k = 0 .. ceil(ln(rest/v0)/ln e) - 1. h0 = 0.1 m, e = 0.7, rest 0.01 m/s: 14 impacts.
+  const double h0 = 0.1, e = 0.7, d = 1e-3, r = 0.5 * d;
+  const double v0 = std::sqrt(2 * g_acc * h0);
+  const int expect = int(std::ceil(std::log(0.01 / v0) / std::log(e)));
+  REQUIRE(expect == 14);
+  auto drop = [&](auto real, double rest) {
+    using Real = decltype(real);
+    const SpoutBed<Real> bed(tall_bed(1.0));
+    const QuiescentGas<Real> gas;
+    auto walls = uniform_walls<Real>(e, 1.0);
+    ParticleStore<Real> p(1);
+    load(p, std::vector<HostParticle<Real>>{{{Real(0.05), Real(0), Real(r + h0)}, {Real(0), Real(0), Real(0)}, Real(d)}});
+    auto prm = params<Real>(1e-3, {0, 0, -g_acc});
+    prm.rest_speed = Real(rest);
+    for (int s = 0; s < 2000; ++s) push_particles(Exec(), p, bed, gas, DragNone{}, IntegratorExponential{}, walls, prm);
+    const auto st = read(p);
+    CHECK(double(st.p[0].v.z) == 0.0);   // at rest on the plate
+    return int(st.impacts[0]);
+  };
+  CHECK(drop(double(0), 0.01) == expect);
+  CHECK(drop(float(0), 0.01) == expect);
+  // and the threshold is the key's: 0.05 m/s leaves ceil(ln(0.05/v0)/ln 0.7) = 10
+  CHECK(drop(double(0), 0.05) == int(std::ceil(std::log(0.05 / v0) / std::log(e))));
+  CHECK(drop(float(0), 0.05) == int(std::ceil(std::log(0.05 / v0) / std::log(e))));
+}
+
+TEST_CASE("float and double: the same impacts per particle on the distributor and the same zone velocities",
+          "[impact][contact][float]") {
+  // The flagship with the analytic gas, 3000 cores for 0.75 s (0.25 s warm-up), in each precision.
+  // The runs start alike and may part, so they may differ by sampling noise only: zone means
+  // within 4 standard errors of the difference, sqrt(2) std_vz / sqrt(particles in the zone) (a
+  // bound: every particle is sampled many times); distributor impacts within 10 % (each landing
+  // is a burst of ~13 impacts, so ~sqrt(13/impacts) of noise, 2 % here; measured 38 028 and
+  // 38 032). Before the rest speed, float's 2e-4 r contact tolerance ended landings after ~18.5
+  // impacts against double's ~26 (53 747 and 75 640 impacts here). Truncated particle-steps
+  // must be 0 in both: sliding into the vessel-distributor corner once exhausted double's
+  // impact budget (each re-contact a new impact) before the crease and re-contact rules.
+  auto run = [](Precision prec) {
+    Scene s = load_scene(std::string(SPOUTFLOW_SOURCE_DIR) + "/scenes/wurster_analytic.toml");
+    s.precision = prec;
+    s.count = 3000;
+    s.steps = 1500;
+    s.warmup = 0.25;
+    s.sample_interval = 5e-3;
+    s.output_dir = "test-float-double";
+    validate_scene(s);
+    RunOptions o;
+    o.quiet = true;
+    return run_scene(s, o);
+  };
+  const RunResult a = run(Precision::float64), b = run(Precision::float32);
+  REQUIRE(a.errors == 0);
+  REQUIRE(b.errors == 0);
+  const double ia = double(a.walls_by_id[wall_distributor].impacts), ib = double(b.walls_by_id[wall_distributor].impacts);
+  INFO("distributor impacts: double " << ia << ", float " << ib << "; resting contacts " << a.resting_contacts << ", "
+                                      << b.resting_contacts);
+  REQUIRE(ia > 1000);
+  CHECK(std::abs(ia - ib) < 0.1 * ia);
+  CHECK(a.truncated_steps == 0);   // sliding on curved walls and in corners stays within the budgets
+  CHECK(b.truncated_steps == 0);
+  // In these 0.75 s the bed falls onto the distributor and slides in the gap (the tube and
+  // the fountain stay empty): the landings are what is compared.
+  for (int z : {int(zone_annulus), int(zone_gap)}) {
+    const ZoneResult& za = a.zones[std::size_t(z)];
+    const ZoneResult& zb = b.zones[std::size_t(z)];
+    const double n = 0.5 * (za.fraction + zb.fraction) * 3000.0;
+    const double se = std::sqrt(2.0) * 0.5 * (za.std_vz + zb.std_vz) / std::sqrt(n);
+    INFO("zone " << z << ": mean v_z double " << za.mean_vz << ", float " << zb.mean_vz << ", se " << se);
+    REQUIRE(n > 30);
+    CHECK(std::abs(za.mean_vz - zb.mean_vz) < 4 * se);
+  }
+}
