@@ -59,6 +59,45 @@ using PushTally = IntArray<tally::size>;
 
 namespace push_detail {
 
+// Sliding on a curved wall: the constrained path is tangent to the wall where the contact was
+// found, so over an advance s it dips ~s^2/(2R) into a wall of radius R (or leaves a convex one).
+// The wall's normal force is what keeps a sliding sphere on it; it does no work, so the particle
+// is put back along the wall normal to clearance tol/2 and goes on with its speed unchanged. A
+// point x with clearance g < 0, at most `depth` inside the held wall (normal within ~8 degrees
+// of n1 or n2, the walls it is held on), is moved to xp with clearance gp >= 0, h the wall first
+// met; two passes because a crease has two walls. Anything else (a new wall, a deep dip) is
+// located by bisection instead.
+template <class Bed, class Real>
+KOKKOS_INLINE_FUNCTION bool back_onto_held_wall(const Bed& bed, Vec3<Real> x, Real g, Real r, Real tol, Real depth,
+                                                const Vec3<Real>& n1, const Vec3<Real>& n2, SdfHit<Real>& h,
+                                                Vec3<Real>& xp, Real& gp) {
+  for (int pass = 0; pass < 2; ++pass) {
+    if (-g > depth) return false;
+    const SdfHit<Real> hk = bed.query(x);
+    if (dot(hk.n, n1) < Real(0.99) && dot(hk.n, n2) < Real(0.99)) return false;
+    if (pass == 0) h = hk;
+    x = x + hk.n * (Real(0.5) * tol - g);
+    g = bed.phi(x) - r;
+    if (g >= Real(0)) {
+      xp = x;
+      gp = g;
+      return true;
+    }
+  }
+  return false;
+}
+
+// The velocity turned into the plane of the wall with normal n, its speed kept (the turn a curved
+// wall's normal force makes); a velocity already leaving the wall is returned as it is.
+template <class Real>
+KOKKOS_INLINE_FUNCTION Vec3<Real> turned_along_wall(const Vec3<Real>& v, const Vec3<Real>& n) {
+  const Real vn = dot(v, n);
+  if (!(vn < Real(0))) return v;
+  const Vec3<Real> vt = v - n * vn;
+  const Real st = norm(vt);
+  return st > Real(0) ? vt * (norm(v) / st) : vt;
+}
+
 template <bool Rotation, class Exec, class Real, class Mem, class Drag, class Integrator, class Bed, class Gas,
           class Walls, class Recorder, class Tracker>
 PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& bed, const Gas& gas,
@@ -124,8 +163,8 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
       const Real min_adv = P.min_advance * r;
       // The wall the particle is held against (sustained contact), if any: a second wall met while
       // held makes a crease; the same wall met again (sliding on a curved wall) is no new impact.
-      bool held = false;
-      Vec3<Real> n_held{Real(0), Real(0), Real(1)};
+      bool held = false, creased = false;
+      Vec3<Real> n_held{Real(0), Real(0), Real(1)}, n_crease{Real(0), Real(0), Real(1)};
       if (g <= tol) {
         // Already in contact (left there by the previous step): a particle resting or sliding on
         // the wall continues on it without re-detecting the contact by bisection.
@@ -149,6 +188,29 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         const Vec3<Real> x1 = seg.position(t1);
         const Real g1 = bed.phi(x1) - r;
         if (g1 >= Real(0)) { ts = t1; xs = x1; g = g1; continue; }
+        SdfHit<Real> on{};
+        Vec3<Real> xp{};
+        Real gp = 0;
+        // Held and dipping slowly (below the rest speed) into the same wall: still sliding on it.
+        if (held && back_onto_held_wall(bed, x1, g1, r, tol, Real(0.1) * min_adv, n_held, creased ? n_crease : n_held, on, xp, gp) &&
+            -dot(seg.velocity(t1), on.n) <= P.rest_speed) {
+          const Vec3<Real> v1 = turned_along_wall(seg.velocity(t1), on.n);
+          if (Rotation) spin.w0 = spin.at(t1, v1);
+          remaining -= t1;
+          ts = Real(0);
+          xs = xp;
+          g = gp;
+          seg = contact_segment<Rotation, Segment>(xs, v1, on.n, u, P.accel, lambda, walls.contact_friction(on.face),
+                                                   remaining, spin);
+          if (creased) {
+            const Vec3<Real> other = dot(on.n, n_held) < dot(on.n, n_crease) ? n_held : n_crease;
+            seg.crease(other, on.n);
+            n_crease = other;
+          }
+          n_held = on.n;
+          vmax = seg.max_speed(remaining);
+          continue;
+        }
         // Contact inside (ts, t1): bisect, keeping the side with clearance.
         Real ta = ts, tb = t1;
         for (int k = 0; k < 64 && (tb - ta) * vmax > tol; ++k) {
@@ -188,12 +250,16 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         if (resting_in || (fn_out < Real(0) && vn_out <= P.rest_speed)) {
           seg = contact_segment<Rotation, Segment>(xs, vnew, hit.n, u, P.accel, lambda, walls.contact_friction(hit.face),
                                                    remaining, spin);
-          if (again && dot(hit.n, n_held) < Real(0.99)) seg.crease(n_held, hit.n);
+          creased = again && dot(hit.n, n_held) < Real(0.99);
+          if (creased) {
+            seg.crease(n_held, hit.n);
+            n_crease = n_held;
+          }
           t.v[tally::resting] += 1;
           held = true;
           n_held = hit.n;
         } else {
-          held = false;
+          held = creased = false;
         }
         vmax = seg.max_speed(remaining);
         if (!again && ++n_impacts > P.max_impacts) { truncated = true; break; }

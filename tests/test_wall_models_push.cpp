@@ -369,6 +369,58 @@ TEST_CASE("Coulomb contact with spin: sliding ends in rolling at 5/7 of the laun
   }
 }
 
+TEST_CASE("sliding on a curved wall: a core pressed on the vessel wall swings as a frictionless pendulum",
+          "[impact][contact]") {
+  // A 1 mm core touches the inside of the vessel wall (radius R = 0.075 m) on the +x side, with a
+  // body acceleration a = 9.81 m/s^2 along +x pressing it on, no gas drag, a frictionless wall,
+  // and 1 m/s along +y. Its centre moves on the circle of radius rho = R - r: a pendulum with
+  // "gravity" along +x, pressed on by a cos(phi) + v^2/rho > 0 at every angle it reaches, so it
+  // never leaves the wall. Amplitude: v0^2/2 = a rho (1 - cos phi_max); period
+  // T = 4 sqrt(rho/a) K(sin(phi_max/2)), K computed here by the arithmetic-geometric mean.
+  // Each 5 ms step slides 5 mm along a wall that curves away from the tangent path by s^2/(2 rho):
+  // before the slide rule each 0.2 r advance re-found the wall by bisection and the trace budget
+  // ran out within a step (truncated, the particle stopped); now it is kept on the wall.
+  const double d = 1e-3, r = 0.5 * d, R = 0.075, rho = R - r, a = 9.81, v0 = 1.0, dt = 5e-3;
+  const double phi_max = std::acos(1 - v0 * v0 / (2 * a * rho));
+  double ag = 1.0, gg = std::cos(0.5 * phi_max);   // K(k) = pi / (2 AGM(1, sqrt(1 - k^2)))
+  for (int k = 0; k < 30; ++k) {
+    const double an = 0.5 * (ag + gg);
+    gg = std::sqrt(ag * gg);
+    ag = an;
+  }
+  const double period = 4 * std::sqrt(rho / a) * M_PI / (2 * ag);   // 0.61 s
+  const SpoutBed<double> bed(SpoutBedParams{});
+  const QuiescentGas<double> gas;
+  const auto walls = uniform_walls<double>(0.9, 1.0);
+  ParticleStore<double> p(1);
+  const double tol = double(default_contact_tol<double>()) * r;
+  load(p, std::vector<HostParticle<double>>{{{rho - 0.5 * tol, 0.0, 0.3}, {0.0, v0, 0.0}, d}});
+  auto prm = params<double>(dt, {a, 0, 0});
+  const double e0 = 0.5 * v0 * v0 - a * (rho - 0.5 * tol);   // energy per unit mass
+  double phi_top = 0, t_back = -1, y_prev = 0;
+  const int steps = int(std::ceil(1.2 * period / dt));
+  for (int s = 0; s < steps; ++s) {
+    prm.step = std::uint64_t(s);
+    const PushTally t = push_particles(Exec(), p, bed, gas, DragNone{}, IntegratorExponential{}, walls, prm);
+    const auto st = read(p);
+    const Vec3<double> x = st.p[0].x, v = st.p[0].v;
+    INFO("step " << s << ": x " << x.x << " " << x.y << " " << x.z << ", v " << v.x << " " << v.y << " " << v.z);
+    REQUIRE(t.v[tally::truncated] == 0);
+    REQUIRE(t.v[tally::impacts] == 0);   // contact all the way: no grazing micro-impacts
+    REQUIRE(st.status[0] == status_active);
+    CHECK(std::hypot(x.x, x.y) <= rho + 1e-15);   // never inside the wall (phi >= r, to rounding)
+    CHECK(std::hypot(x.x, x.y) == Approx(rho).margin(tol));   // and never off it
+    CHECK(x.z == 0.3);
+    // first order in the 0.2 r / rho = 1.3 mrad advance between re-projections: 1 % is generous
+    CHECK(0.5 * dot(v, v) - a * x.x == Approx(e0).margin(1e-2 * 0.5 * v0 * v0));
+    phi_top = std::max(phi_top, std::atan2(x.y, x.x));
+    if (t_back < 0 && y_prev < 0 && x.y >= 0) t_back = dt * (s - y_prev / (x.y - y_prev));   // back through phi = 0
+    y_prev = x.y;
+  }
+  CHECK(phi_top == Approx(phi_max).margin(0.02));   // 71.6 degrees, within 1.1 degrees
+  CHECK(t_back == Approx(period).epsilon(0.02));
+}
+
 TEST_CASE("rest threshold is a speed: float and double bounce the same number of times per landing",
           "[impact][contact][float]") {
   // A ball dropped from h0 meets the plate at v0 = sqrt(2 g h0), then at e^k v0: the impacts
