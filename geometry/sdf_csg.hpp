@@ -1,7 +1,7 @@
 // sdf_csg.hpp: constructive solid geometry on signed-distance hits (union, intersection,
 // subtraction), keeping the wall id and the analytic normal of the surface that is active.
 // min/max of exact SDFs is exact on the side where the result is used here (inside the gas:
-// the distance to a boundary of an intersection is the min of the distances, see DESIGN 5.5);
+// the distance to a boundary of an intersection is the min of the distances, see docs/physics.md 4.5);
 // elsewhere it is a lower bound on |phi|, which is all sphere tracing needs.
 #pragma once
 #include "sdf_primitives.hpp"

@@ -1,5 +1,5 @@
 // counter_rng.hpp: counter-based random numbers keyed by (seed, particle id, step, stream),
-// so a particle draws the same numbers on 1 or N threads and on any backend (DESIGN 2).
+// so a particle draws the same numbers on 1 or N threads and on any backend (docs/physics.md 8.3).
 // The mixer is SplitMix64's finaliser (Steele, Lea & Flood 2014), applied to each key word in
 // turn; it passes BigCrush as a counter-based generator when the counter varies.
 #pragma once

@@ -1,5 +1,5 @@
 // drag_laws.hpp: drag laws as small device-callable types. Each returns the relaxation rate
-// lambda = f(Re_p) / tau_p [1/s] of  dv/dt = lambda (u - v) + a  (DESIGN 5.1, PHYSICS 3),
+// lambda = f(Re_p) / tau_p [1/s] of  dv/dt = lambda (u - v) + a  (docs/physics.md 3),
 // with tau_p = rho_p d^2 / (18 mu) and Re_p = rho_g |u - v| d / mu.
 #pragma once
 #include "kokkos_compat.hpp"

@@ -1,14 +1,14 @@
 // impact_models.hpp: owns the per-impact rebound physics, resolve_impact() (device code, float or
 // double), and the two host set-up helpers (Thornton-Ning yield velocity, Sommerfeld-Huber tilt).
 // Particle-wall impact models that compute e_n and e_t from each impact
-// (PHYSICS.md 2): fixed coefficients, angle polynomials (Grant-Tabakoff 1975, Forder et al.
+// (docs/physics.md 2): fixed coefficients, angle polynomials (Grant-Tabakoff 1975, Forder et al.
 // 1998, user-given), speed-dependent e_n (Thornton-Ning 1998, power law), the hard-sphere
 // impulse model with Coulomb friction and rotation (Walton's beta0), and Sommerfeld-Huber wall
 // roughness (random virtual-wall tilt with the shadow effect). One WallModel per wall id;
 // composition: roughness tilts the normal, then a normal law gives e_n and a tangential law
 // gives the tangential rebound (which may use e_n and the particle's spin).
 //
-// Conventions (PHYSICS.md 2): theta is the impact angle measured FROM THE WALL PLANE (pi/2 is a
+// Conventions (docs/physics.md 1.2, 2): theta is the impact angle measured FROM THE WALL PLANE (pi/2 is a
 // normal impact), n is the unit normal into the gas, v_n = v.n < 0 on approach,
 // v_t = v - v_n n, e_n = -v'_n/v_n, e_t = |v'_t|/|v_t|.
 // Device code below uses only spoutflow::kmath (no std:: math, no exceptions, no virtuals, no
@@ -94,7 +94,7 @@ KOKKOS_INLINE_FUNCTION void tangent_basis(const Vec3<Real>& n, Vec3<Real>& t1, V
   t2 = {b, s + n.y * n.y * a, -n.y};
 }
 
-// Normal law (PHYSICS.md 2.1, 2.2, 2.3, 2.6, 2.8): e_n from the impact angle theta (rad, from the
+// Normal law (docs/physics.md 2.1, 2.2, 2.3, 2.6, 2.8): e_n from the impact angle theta (rad, from the
 // wall) and the normal impact speed vi = |v_n| (m/s). Always clamped to [0, 1].
 template <class Real>
 KOKKOS_INLINE_FUNCTION Real normal_restitution(const WallModel<Real>& m, Real theta, Real vi) {
@@ -102,7 +102,7 @@ KOKKOS_INLINE_FUNCTION Real normal_restitution(const WallModel<Real>& m, Real th
   switch (m.normal) {
     case NormalLaw::fixed: e = m.e_n; break;
     case NormalLaw::grant_tabakoff:
-      // Grant & Tabakoff, J. Aircraft 12(5) (1975) 471, radian form (PHYSICS.md 2.2). Fitted to
+      // Grant & Tabakoff, J. Aircraft 12(5) (1975) 471, radian form (docs/physics.md 2.2). Fitted to
       // sand on 2024 aluminium at erosion-tunnel speeds: at the 1-5 m/s of a Wurster tube this is
       // an extrapolation.
       {
@@ -111,8 +111,8 @@ KOKKOS_INLINE_FUNCTION Real normal_restitution(const WallModel<Real>& m, Real th
       }
       break;
     case NormalLaw::forder:
-      // Forder, Thew & Harrison, Wear 216 (1998) 184, sand on AISI 4130 (PHYSICS.md 2.3).
-      // [R]: coefficients as reproduced in erosion tutorials, not verified against the paper.
+      // Forder, Thew & Harrison, Wear 216 (1998) 184, sand on AISI 4130 (docs/physics.md 2.3).
+      // Unverified: coefficients as reproduced in erosion tutorials, not checked against the paper.
       {
         const Real c[max_poly] = {Real(0.988), Real(-0.78), Real(0.19), Real(-0.024), Real(0.027), Real(0)};
         e = poly(c, theta);
@@ -120,8 +120,8 @@ KOKKOS_INLINE_FUNCTION Real normal_restitution(const WallModel<Real>& m, Real th
       break;
     case NormalLaw::polynomial: e = poly(m.cn, theta); break;
     case NormalLaw::thornton_ning: {
-      // Thornton & Ning, Powder Technol. 99 (1998) 154 (PHYSICS.md 2.6, [R] for this form):
-      // elastic below the yield velocity v_y; above, with x = v_y/v_i,
+      // Thornton & Ning, Powder Technol. 99 (1998) 154 (docs/physics.md 2.6; this form is not
+      // verified against the paper): elastic below the yield velocity v_y; above, with x = v_y/v_i,
       // e^2 = (6 sqrt3/5)(1 - x^2/6) sqrt( x / (x + 2 sqrt(6/5 - x^2/5)) ),  e ~ v_i^-1/4 for v_i >> v_y.
       const Real vy = kmath::max(m.yield_velocity, Real(0));  // v_y <= 0: fully plastic, e = 0
       if (vi <= vy) {
@@ -137,28 +137,28 @@ KOKKOS_INLINE_FUNCTION Real normal_restitution(const WallModel<Real>& m, Real th
       break;
     }
     case NormalLaw::power_law:
-      // e = min(1, a v_i^-b), v_i in m/s (PHYSICS.md 2.8); a normal speed of zero is elastic.
+      // e = min(1, a v_i^-b), v_i in m/s (docs/physics.md 2.8); a normal speed of zero is elastic.
       e = vi > Real(0) ? kmath::min(Real(1), m.power_a * kmath::pow(vi, -m.power_b)) : Real(1);
       break;
   }
   return clamp01(e);
 }
 
-// Angle-only tangential laws (PHYSICS.md 2.1-2.3): v'_t = e_t v_t, e_t clamped to [0, 1].
+// Angle-only tangential laws (docs/physics.md 2.1-2.3): v'_t = e_t v_t, e_t clamped to [0, 1].
 template <class Real>
 KOKKOS_INLINE_FUNCTION Real tangential_restitution(const WallModel<Real>& m, Real theta) {
   Real e = Real(1);
   switch (m.tangential) {
     case TangentialLaw::fixed: e = m.e_t; break;
     case TangentialLaw::grant_tabakoff:
-      // Grant & Tabakoff 1975, radian form (PHYSICS.md 2.2; sand on Al at erosion speeds).
+      // Grant & Tabakoff 1975, radian form (docs/physics.md 2.2; sand on Al at erosion speeds).
       {
         const Real c[max_poly] = {Real(0.988), Real(-1.66), Real(2.11), Real(-0.67), Real(0), Real(0)};
         e = poly(c, theta);
       }
       break;
     case TangentialLaw::forder:
-      // Forder et al. 1998 (PHYSICS.md 2.3), [R]: coefficients not verified against the paper.
+      // Forder et al. 1998 (docs/physics.md 2.3), unverified: coefficients not verified against the paper.
       {
         const Real c[max_poly] = {Real(1), Real(-0.78), Real(0.84), Real(-0.21), Real(0.028), Real(-0.022)};
         e = poly(c, theta);
@@ -193,7 +193,7 @@ KOKKOS_INLINE_FUNCTION ImpactOutcome<Real> rebound(const WallModel<Real>& m, con
     return out;
   }
 
-  // Hard-sphere impulse model with Coulomb friction and Walton's beta0 (PHYSICS.md 2.4(b); Walton
+  // Hard-sphere impulse model with Coulomb friction and Walton's beta0 (docs/physics.md 2.4(b); Walton
   // 1993, Tsuji et al. 1987). Solid sphere, I = (2/5) m R^2, contact point at x - R n. Impulses
   // per unit mass:
   //   slip velocity     u_c = v_t + omega x (-R n) = v_t - R omega x n
@@ -272,7 +272,7 @@ KOKKOS_INLINE_FUNCTION ImpactOutcome<Real> resolve_impact_with_normal(const Wall
   }
 
   if (m.roughness_sigma > Real(0)) {
-    // Sommerfeld & Huber, IJMF 25 (1999) 1457; Sommerfeld, IJMF 18 (1992) 905 (PHYSICS.md 2.5):
+    // Sommerfeld & Huber, IJMF 25 (1999) 1457; Sommerfeld, IJMF 18 (1992) 905 (docs/physics.md 2.5):
     // the particle sees a virtual wall tilted by two independent Normal(0, sigma) angles, one in
     // the impact plane and one across it (rough_normal()).
     // Shadow effect: a tilt the particle cannot hit (v.n' >= 0: the facet faces away, hidden
@@ -319,7 +319,7 @@ KOKKOS_INLINE_FUNCTION ImpactOutcome<Real> resolve_impact(const WallModel<Real>&
 
 // Host helpers for scene set-up (SI units).
 // Thornton & Ning (1998) yield velocity v_y = 1.56 sqrt(p_y^5 / (E*^4 rho)), 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2.
-// (PHYSICS.md 2.6, after PyGran's ThorntonNing.yieldVel.) Throws std::invalid_argument unless
+// (docs/physics.md 2.6, after PyGran's ThorntonNing.yieldVel.) Throws std::invalid_argument unless
 // E1, E2, p_y, rho > 0 and -1 < nu <= 0.5.
 inline double thornton_ning_yield_velocity(double E1, double nu1, double E2, double nu2, double p_y, double rho) {
   if (!(E1 > 0.0) || !(E2 > 0.0)) throw std::invalid_argument("thornton_ning_yield_velocity: Young's moduli must be > 0");
@@ -332,7 +332,7 @@ inline double thornton_ning_yield_velocity(double E1, double nu1, double E2, dou
 }
 
 // Sommerfeld & Huber (1999): std dev of the wall tilt (rad) from roughness R_a, R_q, RS_m (m) and particle diameter D (m).
-// PHYSICS.md 2.5: a particle smaller than the roughness structure, D < RS_m / sin(atan(2 R_a/RS_m)),
+// docs/physics.md 2.5: a particle smaller than the roughness structure, D < RS_m / sin(atan(2 R_a/RS_m)),
 // sees the full facet slope atan(2 R_a/RS_m); a larger one bridges the peaks and sees
 // atan(2 R_q/RS_m). Throws std::invalid_argument unless all four are > 0.
 inline double sommerfeld_huber_sigma(double Ra, double Rq, double RSm, double D) {

@@ -1,6 +1,6 @@
 // int_sum_reducer.hpp: a Kokkos reducer that sums a fixed-size array of 64-bit integers.
 // Integer sums are exact and order-free, so tallies (impact counts, fixed-point velocity sums)
-// come out bit-identical on 1 or N threads and on any backend (DESIGN 2, RELIABILITY 5).
+// come out bit-identical on 1 or N threads and on any backend (docs/physics.md 8.3).
 #pragma once
 #include <cstdint>
 #include "kokkos_compat.hpp"

@@ -1,7 +1,7 @@
 // integrators.hpp: particle integrators as trajectory segments. With the gas velocity u, the
 // drag rate lambda and the body acceleration a frozen over a step, a segment gives x(t) and v(t)
 // for 0 <= t <= its length, so wall impacts can be found on the path itself and the
-// particle restarted from the contact point (DESIGN 5.2, 5.3).
+// particle restarted from the contact point (docs/physics.md 4.1-4.6).
 #pragma once
 #include "vec3.hpp"
 
@@ -65,7 +65,7 @@ struct ExponentialSegment {
 };
 
 // Explicit Euler, the cheap baseline: x(t) = x0 + v0 t, v(t) = v0 + A t, A = lambda (u - v0) + a.
-// Unstable for lambda dt > 2 (DESIGN 5.2); kept to measure what the exponential update buys.
+// Unstable for lambda dt > 2 (docs/physics.md 4.4); kept to measure what the exponential update buys.
 template <class Real>
 struct EulerSegment {
   static constexpr const char* name = "euler";

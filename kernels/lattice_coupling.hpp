@@ -2,7 +2,7 @@
 // reaction to a particle's drag) deposited onto the lattice force density with trilinear
 // weights, DETERMINISTICALLY: each contribution is rounded to an integer fixed-point value and
 // added with integer atomics (exact, order-free), then converted to Real once per step. Floating
-// atomics would make the sum depend on the order threads arrive in (RELIABILITY 5).
+// atomics would make the sum depend on the order threads arrive in (docs/physics.md 8.3).
 //
 // Units: a point force F (N) on a cell becomes the lattice force density
 // F dt^2 / (rho dx^4) (LatticeUnits::point_force_to_lattice()); the lattice momentum then grows

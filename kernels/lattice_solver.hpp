@@ -219,7 +219,7 @@ class LatticeSolver {
   static double bytes_per_cell() { return (2.0 * d3q19::Q + 1.0 + 9.0) * sizeof(Real) + 1.0; }
   static double bytes_per_update(bool with_force) { return (2.0 * d3q19::Q + 4.0 + (with_force ? 3.0 : 0.0)) * sizeof(Real) + 1.0; }
 
-  // One step's two kernels (public: kernels are not launched from private members, STYLE).
+  // One step's two kernels (public: nvcc rejects a device lambda in a private member function).
   template <bool Force, bool Smag>
   void launch(Real ramp, Real rho_out) {
     const Kokkos::View<const std::uint8_t*, memory_space> fl = geom.flags;

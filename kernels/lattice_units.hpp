@@ -1,5 +1,5 @@
 // lattice_units.hpp: the host-side map between physical (SI) and lattice units of the gas
-// lattice, and the refusals of setups that would be unstable or would not fit (RELIABILITY 8, 10).
+// lattice, and the refusals of setups that would be unstable or would not fit (docs/physics.md 5.6).
 //
 // Lattice units: length dx, time dt, mass rho_gas dx^3 (lattice density 1 = rho_gas).
 //   dt    = u_lb_max dx / u_max            (the largest inlet velocity sits at the Mach limit)
@@ -140,7 +140,7 @@ inline void check_lattice_memory(std::int64_t ncell, double bytes_per_cell, doub
   }
 }
 
-// Runtime field check (RELIABILITY 8): every fluid cell finite, |u| / c_s <= max_mach,
+// Runtime field check (docs/physics.md 5.6): every fluid cell finite, |u| / c_s <= max_mach,
 // |rho - 1| <= max_density_deviation.
 struct LatticeFieldLimits {
   double max_mach = 0.5;                 // u/c_s (u_lb = 0.29)

@@ -1,7 +1,7 @@
 // particle_push.hpp: one time step for every particle: gas sampling, drag and body force,
 // integration along the analytic segment, and wall impacts found on the path itself.
 //
-// Impact detection (DESIGN 5.3, RELIABILITY 1-3): the step's path is sphere-traced against the
+// Impact detection (docs/physics.md 4.6, 8.1): the step's path is sphere-traced against the
 // SDF. From a point with clearance g = phi - r the particle cannot touch a wall for g / V_max
 // seconds, V_max the largest speed on the segment; when g is below a small fraction of r the
 // trace still advances by that fraction (far less than any wall thickness, so no wall can be
@@ -85,7 +85,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
       u = gas.velocity(xm);
       lambda = drag.rate(norm(u - half.velocity(Real(0.5) * P.dt)), d, inv_tau_p, P.fluid);
     }
-    // Spin relaxes by the Stokes torque T = pi mu d^3 (Omega_f - omega) (PHYSICS 3, low Re_r),
+    // Spin relaxes by the Stokes torque T = pi mu d^3 (Omega_f - omega) (docs/physics.md 3.5, low Re_r),
     // i.e. at the rate (10/3)/tau_p; the analytic fields carry no vorticity (Omega_f = 0).
     Vec3<Real> w{Real(0), Real(0), Real(0)};
     Real spin_rate = Real(0);
@@ -183,7 +183,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
       g_end = g;   // evaluated at xs
       if (truncated) t.v[tally::truncated] += 1;
     }
-    // The watchdog (RELIABILITY 4): a non-finite or unphysically fast particle (an unstable
+    // The watchdog (docs/physics.md 4.8): a non-finite or unphysically fast particle (an unstable
     // explicit update) is frozen at its last finite state and counted; it never feeds NaN to stats.
     if (!(dot(vend, vend) <= P.max_speed * P.max_speed) ||
         !(kmath::isfinite(xs.x) && kmath::isfinite(xs.y) && kmath::isfinite(xs.z))) {

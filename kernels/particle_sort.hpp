@@ -1,6 +1,6 @@
 // particle_sort.hpp: reorders the particles by the cell of a grid (the gas lattice's) with
 // Kokkos::BinSort, so that particles adjacent in memory gather from the same lattice cells and
-// the sampler's cache lines are reused (STYLE.md 4; scene key run.sort_interval).
+// the sampler's cache lines are reused (perf/RESULTS.md 5.2; scene key run.sort_interval).
 //
 // A sort is a pure permutation: every per-particle array (ParticleStore::for_each_view and the
 // statistics' tracking arrays) is permuted alike, and nothing a particle does depends on its
@@ -82,7 +82,8 @@ class ParticleSorter {
     extra(permute);
   }
 
-  // v(i) <- v(perm(i)) through the scratch buffer (public: it launches a kernel, STYLE).
+  // v(i) <- v(perm(i)) through the scratch buffer (public: it launches a kernel, and nvcc rejects
+  // a device lambda in a private member function).
   template <class V>
   void permute(const V& v) const {
     using T = typename V::non_const_value_type;

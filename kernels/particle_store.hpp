@@ -7,7 +7,7 @@
 
 namespace spoutflow {
 
-// Fate of a particle (RELIABILITY 7): every particle has one, and the summary counts them.
+// Fate of a particle (docs/physics.md 8.2): every particle has one, and the summary counts them.
 enum ParticleStatus : std::uint8_t { status_active = 0, status_escaped = 1, status_error = 2 };
 
 template <class Real, class MemSpace = Kokkos::DefaultExecutionSpace::memory_space>

@@ -1,9 +1,9 @@
-// run_statistics.hpp: what coating engineers read off a run (DESIGN 6), accumulated on the
+// run_statistics.hpp: what coating engineers read off a run (docs/physics.md 7), accumulated on the
 // device while it runs: circulation (cycle) times, draft-tube residence time per pass, the
 // solids circulation rate, profiles of vertical velocity over height and radius, and an r-z
 // concentration map. Every accumulator is an integer (counts, step counts, fixed-point sums)
 // added with integer atomics or integer ScatterViews, so the results are exact and identical on
-// 1 or N threads and on any backend (DESIGN 2, RELIABILITY 5). The circulation tracking runs
+// 1 or N threads and on any backend (docs/physics.md 8.3). The circulation tracking runs
 // every step inside the push (CirculationTracker, the push's hook); the profiles and the
 // concentration map are sampled every sample_interval (sample_profiles).
 //

@@ -1,5 +1,5 @@
 // two_way_coupling.hpp: the drag each particle exerts on the gas over a step, deposited on the
-// lattice (two-way coupling, DESIGN 5.4), before the push moves the particles.
+// lattice (two-way coupling, docs/physics.md 6), before the push moves the particles.
 //
 // With u, lambda and a frozen over the step (the exponential segment, integrators.hpp) the drag
 // impulse per unit mass is  dv - a dt = dt [lambda (u - v0) phi1(lambda dt) + a (phi1 - 1)],

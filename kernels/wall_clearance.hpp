@@ -1,5 +1,5 @@
 // wall_clearance.hpp: the no-leak invariant phi(x) >= r, counted over all active particles
-// (RELIABILITY 1). Runs after every step in the tests and once at the end of every run.
+// (docs/physics.md 8.1). Runs after every step in the tests and once at the end of every run.
 #pragma once
 #include <cstdint>
 #include "particle_store.hpp"

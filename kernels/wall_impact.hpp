@@ -1,6 +1,6 @@
 // wall_impact.hpp: what the walls of a scene do to a particle that hits them, as the two wall
 // types a run picks between once: FixedRestitution (every wall the "reflect" condition
-// v' = -e_n (v.n) n + e_t (v - (v.n) n), PHYSICS 2.1: the cheap path) and WallModelSet (an
+// v' = -e_n (v.n) n + e_t (v - (v.n) n), docs/physics.md 2.1: the cheap path) and WallModelSet (an
 // impact model per wall id, impact_models.hpp). Both answer impact() with the same outcome.
 #pragma once
 #include "impact_models.hpp"

@@ -1,4 +1,4 @@
-// kokkos_session.hpp: the one Kokkos lifetime of a spoutflow process (STYLE: initialise once),
+// kokkos_session.hpp: the one Kokkos lifetime of a spoutflow process (Kokkos may be initialised only once),
 // with the thread count and the user's --kokkos-* flags passed through to Kokkos untouched.
 #pragma once
 #include <cstdlib>

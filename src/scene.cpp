@@ -151,7 +151,7 @@ struct Preset {
 };
 
 constexpr Preset presets[] = {
-    {"fixed", NormalLaw::fixed, TangentialLaw::fixed, false},                           // PHYSICS.md 2.1
+    {"fixed", NormalLaw::fixed, TangentialLaw::fixed, false},                           // docs/physics.md 2.1
     {"grant-tabakoff", NormalLaw::grant_tabakoff, TangentialLaw::grant_tabakoff, false},  // 2.2
     {"forder", NormalLaw::forder, TangentialLaw::forder, false},                        // 2.3
     {"polynomial", NormalLaw::polynomial, TangentialLaw::polynomial, false},            // user coefficients
@@ -434,7 +434,7 @@ Key preset_key(WallOf wall_of) {
   return k;
 }
 
-// [walls.<name>]; wall < 0 is [walls.default]. PHYSICS.md 2 describes the laws.
+// [walls.<name>]; wall < 0 is [walls.default]. docs/physics.md 2 describes the laws.
 Section wall_section(int wall) {
   std::vector<Key> keys;
 #define WALL_KEY(...) keys.push_back(wall_key(wall, [&](auto wall_of) { return __VA_ARGS__; }))

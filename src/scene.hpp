@@ -28,7 +28,7 @@ enum class BounceBack { interpolated, simple };
 enum class GasInterpolation { trilinear, nearest };
 enum class SdfKind { analytic, baked };
 
-// [lattice]: the lattice Boltzmann gas (gas.model = "lattice"; DESIGN 5.4). Physical values; the
+// [lattice]: the lattice Boltzmann gas (gas.model = "lattice"; docs/physics.md 5). Physical values; the
 // solver derives its time step from the Mach limit and refuses unstable setups.
 struct LatticeSpec {
   std::int64_t cells_across = 32;   // cells across the vessel diameter (dx = D / cells_across)
@@ -45,7 +45,7 @@ struct LatticeSpec {
 enum class RegionKind { annulus, tube, cylinder };
 enum class CheckpointWhen { end, none };
 
-// [walls.<name>]: how a wall returns particles (PHYSICS.md 2). A preset (`model`) picks the
+// [walls.<name>]: how a wall returns particles (docs/physics.md 2). A preset (`model`) picks the
 // normal and tangential laws and the roughness; the other fields are the laws' parameters.
 struct WallSpec {
   std::string model = "fixed";   // the preset named in the file (shown in summaries)
@@ -59,7 +59,7 @@ struct WallSpec {
   double wall_youngs_modulus = 200e9, wall_poisson_ratio = 0.3;  // wall (steel)
   double yield_pressure = 1e9;                                   // Pa, particle yield (limiting contact) pressure
   double power_a = -1.0;         // power law e = min(1, a v^-b); < 0: a = e_n (so e(1 m/s) = e_n)
-  double power_b = 0.25;         // plastic scaling, PHYSICS 2.6/2.8
+  double power_b = 0.25;         // plastic scaling, docs/physics.md 2.6, 2.8
   double friction = 0.3;         // Coulomb mu_w (hard-sphere model)
   double tangential_restitution = 0.0;   // Walton's beta0 in [-1, 1]
   double roughness_angle = 0.0;  // deg, std dev of the wall tilt; used when roughness_ra == 0

@@ -39,7 +39,7 @@ template <class Real>
 PushParams<Real> push_params(const Scene& s) {
   PushParams<Real> p{};
   p.dt = Real(s.dt);
-  const double buoyancy = 1.0 - s.gas_density / s.density;   // g (1 - rho_g / rho_p), DESIGN 5.1
+  const double buoyancy = 1.0 - s.gas_density / s.density;   // g (1 - rho_g / rho_p), docs/physics.md 3.4
   p.accel = {Real(0), Real(0), Real(-s.gravity * buoyancy)};
   p.particle_density = Real(s.density);
   p.fluid = {Real(s.gas_density), Real(s.gas_viscosity)};
@@ -81,7 +81,7 @@ WallModelSet<Real> wall_model_set(const Scene& s) {
 double check_injection_region(const Scene& s);
 
 // Bytes the particle arrays of a scene need (with the statistics' per-particle tracking arrays), and a ResourceError refusal when they exceed
-// the memory this machine has available (RELIABILITY 10).
+// the memory this machine has available (docs/physics.md 8.4).
 std::uint64_t particle_bytes(const Scene& s);
 std::uint64_t available_memory_bytes();
 void check_memory(const Scene& s);

@@ -1,5 +1,5 @@
 // test_main.cpp: the one Catch2 main of the test binary; Kokkos is initialised exactly once
-// around the whole session (STYLE: one Kokkos lifetime per process).
+// around the whole session (Kokkos may be initialised only once per process).
 #define CATCH_CONFIG_RUNNER
 // CTest discovers tests from Catch's name list; wrapped long names would become entries that
 // match nothing. Wide enough for any name here, and an unmatched filter is an error below.
