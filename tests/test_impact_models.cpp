@@ -1,5 +1,5 @@
 // test_impact_models.cpp: the wall impact models of impact_models.hpp against independent
-// references: the PHYSICS.md tables (V6 fixed coefficients, GT75/TW81 check values, V7 friction
+// references: the docs/physics.md tables (V6 fixed coefficients, GT75/TW81 check values, V7 friction
 // table, V8 Thornton-Ning, 2.5 roughness table), the formulas re-evaluated here in plain double
 // code (Forder, power law, Tsuji's 2-D stick/slide form 2.4(a)), energy bounds of the friction
 // model over random impacts, and the Sommerfeld-Huber roughness statistics against an
@@ -37,7 +37,7 @@ ImpactOutcome<Real> floor_impact(const WallModel<Real>& m, double s, double th, 
   return resolve_impact(m, incident<Real>(s, th), omega, v3<Real>(0, 0, 1), Real(radius), rng0, 0);
 }
 
-// Independent references, written from PHYSICS.md with std::pow (not Horner).
+// Independent references, written from docs/physics.md with std::pow (not Horner).
 double gt_en(double b) { return 0.993 - 1.76 * b + 1.56 * std::pow(b, 2) - 0.49 * std::pow(b, 3); }
 double gt_et(double b) { return 0.988 - 1.66 * b + 2.11 * std::pow(b, 2) - 0.67 * std::pow(b, 3); }
 double forder_en(double t) {
@@ -55,7 +55,7 @@ double tn_e(double vi, double vy) {
   return std::sqrt(e2);
 }
 
-// Tsuji / Matsumoto 2-D form (PHYSICS.md 2.4(a)), mu0 = mu. u1: tangential velocity (+x), v1 > 0:
+// Tsuji / Matsumoto 2-D form (docs/physics.md 2.4(a)), mu0 = mu. u1: tangential velocity (+x), v1 > 0:
 // approach speed, w1: spin about +y (floor n = +z, so the contact-point slip is u1 - R w1).
 struct Tsuji { double u2, v2, w2; bool sliding; };
 Tsuji tsuji(double u1, double v1, double w1, double e, double mu, double R) {
@@ -101,7 +101,7 @@ TEST_CASE("V6: fixed e_n and e_t at 30 degrees", "[impact]") {
   CHECK(o.omega.x == 0.0);
   CHECK(o.omega.y == 0.0);
   CHECK(o.omega.z == 0.0);
-  // PHYSICS 2.1 [D]: tan theta' = (e_n/e_t) tan theta, KE'/KE = e_t^2 cos^2 + e_n^2 sin^2.
+  // docs/physics.md 2.1 (derived): tan theta' = (e_n/e_t) tan theta, KE'/KE = e_t^2 cos^2 + e_n^2 sin^2.
   CHECK(std::atan2(o.v.z, o.v.x) == Approx(std::atan(0.9 / 0.8 * std::tan(rad(30)))).epsilon(1e-14));
 
   SECTION("same impact on an arbitrarily oriented wall") {
@@ -130,7 +130,7 @@ TEST_CASE("V6: fixed e_n and e_t at 30 degrees", "[impact]") {
   }
 }
 
-TEST_CASE("Grant-Tabakoff 1975 against the PHYSICS 2.2 GT75 check values", "[impact]") {
+TEST_CASE("Grant-Tabakoff 1975 against the docs/physics.md 2.2 GT75 check values", "[impact]") {
   WallModel<double> m;
   m.normal = NormalLaw::grant_tabakoff;
   m.tangential = TangentialLaw::grant_tabakoff;
@@ -151,7 +151,7 @@ TEST_CASE("Grant-Tabakoff 1975 against the PHYSICS 2.2 GT75 check values", "[imp
 }
 
 TEST_CASE("Tabakoff-Wakeman 1981 e_n via the polynomial law (degrees converted to radians)", "[impact]") {
-  // PHYSICS 2.2: e_n = 1 - 0.0211 t + 0.000228 t^2 - 0.000000876 t^3, t in degrees; in radians
+  // docs/physics.md 2.2: e_n = 1 - 0.0211 t + 0.000228 t^2 - 0.000000876 t^3, t in degrees; in radians
   // c_k = a_k (180/pi)^k. e_t: the mean GT75 degree-form line of the PICLas module, likewise.
   const double k = 180.0 / pi;
   WallModel<double> m;
@@ -235,7 +235,7 @@ TEST_CASE("V7: hard sphere with Coulomb friction, non-rotating sphere", "[impact
     CHECK(o.omega.y > 0.0);
     CHECK(o.omega.x == 0.0);
     CHECK(o.omega.z == 0.0);
-    // Against Tsuji's 2-D form, PHYSICS 2.4(a), to round-off.
+    // Against Tsuji's 2-D form, docs/physics.md 2.4(a), to round-off.
     const Tsuji ts = tsuji(2.0 * std::cos(t), 2.0 * std::sin(t), 0.0, 0.9, 0.3, R);
     CHECK(ts.sliding == r.slide);
     CHECK(o.v.x == Approx(ts.u2).epsilon(1e-12));
@@ -327,7 +327,7 @@ TEST_CASE("friction model: kinetic energy never increases over random impacts", 
 TEST_CASE("V8: Thornton-Ning yield velocity and e(v)", "[impact]") {
   const double vy = thornton_ning_yield_velocity(70e9, 0.24, 70e9, 0.24, 1e9, 2500.0);
   CHECK(vy == Approx(0.7153).margin(5e-5));
-  // E* = E/(2(1-nu^2)) = 37.14 GPa for identical bodies (PHYSICS 2.6)
+  // E* = E/(2(1-nu^2)) = 37.14 GPa for identical bodies (docs/physics.md 2.6)
   const double es = 70e9 / (2.0 * (1.0 - 0.24 * 0.24));
   CHECK(es == Approx(37.14e9).epsilon(1e-4));
   CHECK(vy == Approx(1.56 * std::sqrt(std::pow(1e9, 5) / (std::pow(es, 4) * 2500.0))).epsilon(1e-12));
@@ -354,7 +354,7 @@ TEST_CASE("V8: Thornton-Ning yield velocity and e(v)", "[impact]") {
   const auto o = floor_impact(m, 2.0, rad(30));
   CHECK(o.e_n == Approx(0.9793).margin(5e-5));
   CHECK(o.v.z == Approx(o.e_n * 1.0).epsilon(1e-12));
-  // the other rows of the PHYSICS 2.6 example table (3 decimals)
+  // the other rows of the docs/physics.md 2.6 example table (3 decimals)
   const double low[] = {0.814, 0.696, 0.590, 0.471, 0.397};
   m.yield_velocity = thornton_ning_yield_velocity(70e9, 0.24, 70e9, 0.24, 0.5e9, 2500.0);
   const double speeds[] = {0.5, 1, 2, 5, 10};
@@ -380,7 +380,7 @@ TEST_CASE("power law e = min(1, a v^-b)", "[impact]") {
     CHECK(o.e_n == Approx(std::min(1.0, 0.8 * std::pow(vi, -0.1))).epsilon(1e-12));
   }
   CHECK(floor_impact(m, 1e-4, pi / 2).e_n == 1.0);  // 0.8 * 1e-4^-0.1 = 2.0 > 1: capped
-  // Bridges et al. (1984) ice, PHYSICS 2.8: 0.34 v^-0.234 with v in cm/s -> a = 0.34 * 100^-0.234.
+  // Bridges et al. (1984) ice, docs/physics.md 2.8: 0.34 v^-0.234 with v in cm/s -> a = 0.34 * 100^-0.234.
   m.power_a = 0.34 * std::pow(100.0, -0.234);
   m.power_b = 0.234;
   CHECK(floor_impact(m, 0.01, pi / 2).e_n == Approx(0.34).epsilon(1e-12));  // 1 cm/s
@@ -388,7 +388,7 @@ TEST_CASE("power law e = min(1, a v^-b)", "[impact]") {
   CHECK(floor_impact(m, 0.01, rad(20)).e_n == Approx(0.34 * std::pow(100.0 * 0.01 * std::sin(rad(20)), -0.234)));
 }
 
-TEST_CASE("Sommerfeld-Huber sigma on the PHYSICS 2.5 roughness table (200 um particle)", "[impact]") {
+TEST_CASE("Sommerfeld-Huber sigma on the docs/physics.md 2.5 roughness table (200 um particle)", "[impact]") {
   // By hand, D = 200 um:
   //  cutting   Ra 100, Rq 25, RSm 50: atan(2*100/50) = atan 4 = 75.964 deg; RSm/sin(that) = 50/0.97014
   //            = 51.54 um < 200 um, so the R_q branch: atan(2*25/50) = atan 1 = 45 deg.

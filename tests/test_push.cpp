@@ -48,7 +48,7 @@ HostState<Real> run_steps(std::vector<HostParticle<Real>> init, const SpoutBed<R
 }  // namespace
 
 TEST_CASE("terminal velocity with Schiller-Naumann matches the independent force balance", "[push][drag]") {
-  // PHYSICS.md V2 table, (rho_p, d, v_t): the independent solver must reproduce it first.
+  // docs/physics.md V2 table, (rho_p, d, v_t): the independent solver must reproduce it first.
   const double table[][3] = {{2500, 50e-6, 0.1707}, {2500, 200e-6, 1.415}, {2500, 1000e-6, 6.819},
                              {1500, 500e-6, 2.651}, {2500, 2000e-6, 11.10}};
   for (const auto& row : table) {
@@ -80,7 +80,7 @@ TEST_CASE("float push reaches the same terminal velocity to float accuracy", "[p
 }
 
 TEST_CASE("exponential integrator is exact for Stokes drag with gravity at any time step", "[push][integrator]") {
-  // PHYSICS.md V1: d = 50 um, rho_p = 2500, Stokes drag, no buoyancy, quiescent gas, from rest.
+  // docs/physics.md V1: d = 50 um, rho_p = 2500, Stokes drag, no buoyancy, quiescent gas, from rest.
   const double d = 50e-6, rho_p = 2500;
   const double tau = rho_p * d * d / (18 * mu_air), vt = g0 * tau;
   auto v_exact = [&](double t) { return vt * (1 - std::exp(-t / tau)); };
@@ -186,7 +186,7 @@ TEST_CASE("tau_p/dt = 1e-6: the exponential update relaxes to the gas, explicit 
 }
 
 TEST_CASE("bouncing ball: apex heights decay as e_n^(2k) and the ball comes to rest without jitter", "[push][walls]") {
-  // PHYSICS.md V4: h0 = 1 m, e = 0.9, no drag; heights measured from the contact height z = r.
+  // docs/physics.md V4: h0 = 1 m, e = 0.9, no drag; heights measured from the contact height z = r.
   const double e = 0.9, h0 = 1.0, d = 1e-3, r = 0.5 * d;
   const SpoutBed<double> bed(tall_bed(3.0));
   const QuiescentGas<double> gas;
@@ -230,7 +230,7 @@ TEST_CASE("bouncing ball: apex heights decay as e_n^(2k) and the ball comes to r
   CHECK(later.impacts[0] == rest.impacts[0]);
 }
 
-TEST_CASE("oblique impact with fixed e_n, e_t (PHYSICS V6)", "[push][walls]") {
+TEST_CASE("oblique impact with fixed e_n, e_t (docs/physics.md V6)", "[push][walls]") {
   // v = 2 m/s at 30 deg to the distributor, e_n = 0.9, e_t = 0.8: v'_t = 1.3856, v'_n = 0.9 m/s.
   const double th = 30.0 * M_PI / 180.0, d = 1e-3, r = 0.5 * d;
   const FixedRestitution<double> w = uniform_walls<double>(0.9, 0.8);

@@ -133,7 +133,7 @@ TEST_CASE("friction and spin: total kinetic energy never grows, and is kept with
     WallModel<double> m = preset("hard-sphere");
     m.e_n = beta0 == 1.0 ? 1.0 : 0.9;
     m.beta0 = beta0;
-    if (beta0 == 1.0) m.friction = 1e6;   // always sticking: the perfectly rough elastic wall (PHYSICS 2.4)
+    if (beta0 == 1.0) m.friction = 1e6;   // always sticking: the perfectly rough elastic wall (docs/physics.md 2.4)
     const auto walls = all_walls(m);
     ParticleStore<double> p(2000, true);
     load(p, fast_cloud(2000, 10.0, 1e-3, 9));
