@@ -18,8 +18,9 @@
 #   Kokkos_ROOT=DIR               use your own Kokkos (3.4, 4.x or 5.x); nothing is built
 #                                 (with --cuda only if that Kokkos has CUDA)
 #
-# The CUDA build applies tools/patches/kokkos-3.4.01-*.patch (Kokkos 3.4.01 predates CUDA 13,
-# see DESIGN.md section 4) to a copy of the source and installs the patched bin/nvcc_wrapper,
+# The CUDA build applies tools/patches/kokkos-3.4.01-*.patch (Kokkos 3.4.01 predates CUDA 13:
+# the new cudaMemPrefetchAsync signature and a half_t header that no longer compiles; each patch
+# says what it changes) to a copy of the source and installs the patched bin/nvcc_wrapper,
 # whose default architecture is set to the chosen one, as the compiler Kokkos records.
 #
 # Never writes a host name anywhere: the deb-src entries are derived from this machine's own
