@@ -139,7 +139,7 @@ struct IntegratorExponentialMidpoint {
 //  - solid sphere carrying spin (I = (2/5) m R^2): kinetic -mu N s/|s| against the contact-point
 //    slip s = v_t - R omega x n, which it removes at (7/2) mu N (plus the other forcing), with
 //    the torque -(5/(2R)) n x f on omega; when the slip would end within the step the sticking
-//    impulse J = -(2/7) s (the one of the hard-sphere model, PHYSICS 2.4, with beta0 = 0) ends it
+//    impulse J = -(2/7) s (the one of the hard-sphere model, docs/physics.md 2.4, with beta0 = 0) ends it
 //    now: it keeps the angular momentum about the contact point, so a sphere launched sliding at
 //    v0 without spin rolls on at exactly (5/7) v0. Rolling needs the friction
 //    f = -(2/7)(G_t + kappa v_t) (G: tangential forcing, kappa: the spin relaxation rate of the
