@@ -36,7 +36,6 @@ namespace run_detail {
 using Exec = Kokkos::DefaultExecutionSpace;
 using Mem = Exec::memory_space;
 
-inline double fixed_mean(std::int64_t sum, std::int64_t n) { return n > 0 ? double(sum) * istat::unit / double(n) : 0.0; }
 
 // No lattice: the analytic (or quiescent) gas field.
 struct NoLattice {};
@@ -294,31 +293,8 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   collect_statistics(st, s.diameter, s.density, measured, nsteps, res);
   res.steady = analyse_series(series, nsteps, s.dt, warm_steps, s.statistics.precision, st.layout.tracking);
 
-  const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.vz_hist);
+  collect_zone_results(st, res);
   const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.impacts.data);
-  __int128 total_active_samples = 0;
-  for (int k = 0; k < num_zones; ++k) total_active_samples += st.get_moment(zstat::count + k);
-  for (int k = 0; k < num_zones; ++k) {
-    ZoneResult& z = res.zones[k];
-    const __int128 zcount = st.get_moment(zstat::count + k);
-    z.samples = std::int64_t(zcount);
-    if (z.samples > 0) {
-      const double n = double(zcount);
-      z.mean_vz = double(st.get_moment(zstat::vz_sum + k)) * zstat::vz_unit / n;
-      const double m2 = double(st.get_moment(zstat::vz2_sum + k)) * zstat::vz2_unit / n;
-      z.std_vz = std::sqrt(std::max(0.0, m2 - z.mean_vz * z.mean_vz));
-      z.median_vz = histogram_median(&hist(k, 0), zstat::vz_bins, -zstat::vz_range - zstat::vz_bin, zstat::vz_bin);
-      const int mb = histogram_median_bin(&hist(k, 0), zstat::vz_bins);
-      z.median_vz_open = mb == 0 ? -1 : mb == zstat::vz_bins - 1 ? 1 : 0;
-      if (z.median_vz_open != 0) z.median_vz = z.median_vz_open * zstat::vz_range;   // the open bin's edge, a bound
-    }
-    z.fraction = total_active_samples > 0 ? double(zcount) / double(total_active_samples) : 0.0;
-    for (int b = 0; b < zstat::vz_bins; ++b) res.vz_hist.push_back(hist(k, b));
-    const int row = num_walls + k;
-    z.impacts = imp(row, istat::count);
-    z.mean_e_n = fixed_mean(imp(row, istat::en_sum), z.impacts);
-    z.mean_e_t = fixed_mean(imp(row, istat::et_sum), z.impacts);
-  }
   for (int w = 0; w < num_walls; ++w) {
     WallResult& wr = res.walls_by_id[w];
     wr.model = s.walls[w].model;

@@ -112,6 +112,41 @@ void collect_open_cycles(const RunStatistics<Mem>& st, std::int64_t end_step, Ci
   cycle_survival(c.cycle.hist, s.censored_hist, s.truncated_hist, c.entries, L.cycle_max / L.cycle_bins, s);
 }
 
+// Mean of fixed-point impact sums (units of istat::unit) over n impacts; 0 when none.
+inline double fixed_mean(std::int64_t sum, std::int64_t n) { return n > 0 ? double(sum) * istat::unit / double(n) : 0.0; }
+
+// Fills res.zones (samples, mean, std and median of v_z, fraction of the particle-samples,
+// impacts with their mean e_n, e_t) and res.vz_hist from the zone moments, the v_z histogram
+// and the impact tables.
+template <class Mem>
+void collect_zone_results(const RunStatistics<Mem>& st, RunResult& res) {
+  const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.vz_hist);
+  const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.impacts.data);
+  __int128 total_active_samples = 0;
+  for (int k = 0; k < num_zones; ++k) total_active_samples += st.get_moment(zstat::count + k);
+  for (int k = 0; k < num_zones; ++k) {
+    ZoneResult& z = res.zones[k];
+    const __int128 zcount = st.get_moment(zstat::count + k);
+    z.samples = std::int64_t(zcount);
+    if (z.samples > 0) {
+      const double n = double(zcount);
+      z.mean_vz = double(st.get_moment(zstat::vz_sum + k)) * zstat::vz_unit / n;
+      const double m2 = double(st.get_moment(zstat::vz2_sum + k)) * zstat::vz2_unit / n;
+      z.std_vz = std::sqrt(std::max(0.0, m2 - z.mean_vz * z.mean_vz));
+      z.median_vz = histogram_median(&hist(k, 0), zstat::vz_bins, -zstat::vz_range - zstat::vz_bin, zstat::vz_bin);
+      const int mb = histogram_median_bin(&hist(k, 0), zstat::vz_bins);
+      z.median_vz_open = mb == 0 ? -1 : mb == zstat::vz_bins - 1 ? 1 : 0;
+      if (z.median_vz_open != 0) z.median_vz = z.median_vz_open * zstat::vz_range;   // the open bin's edge, a bound
+    }
+    z.fraction = total_active_samples > 0 ? double(zcount) / double(total_active_samples) : 0.0;
+    for (int b = 0; b < zstat::vz_bins; ++b) res.vz_hist.push_back(hist(k, b));
+    const int row = num_walls + k;
+    z.impacts = imp(row, istat::count);
+    z.mean_e_n = fixed_mean(imp(row, istat::en_sum), z.impacts);
+    z.mean_e_t = fixed_mean(imp(row, istat::et_sum), z.impacts);
+  }
+}
+
 // Fills res.circulation and res.profiles; `measured`: s of simulated time after the warm-up,
 // which ends at step end_step; diameter and density of the particles give their mass.
 template <class Mem>

@@ -123,6 +123,15 @@ TEST_CASE("a prescribed circulation gives its cycle time, residence time and cir
   const CirculationResult& c = res.circulation;
   CHECK(c.cycle.mean == Approx((0.1 * c0 + 0.05 * c1) / double(c0 + c1)).epsilon(1e-12));
   CHECK(c.residence.mean == Approx((0.03 * p0 + 0.02 * p1) / double(p0 + p1)).epsilon(1e-12));
+  // Medians, linear inside the median bin: more than half of the cycles (c1 of c0 + c1) are in
+  // bin 1 of width 1/35 s, so the median is (1 + ((c0 + c1)/2) / c1) / 35 s; likewise p1 of the
+  // passes in residence bin 5 of width 0.1/28 s.
+  CHECK(c1 > c0);
+  CHECK(p1 > p0);
+  CHECK(c.cycle.median == Approx((1.0 + 0.5 * double(c0 + c1) / double(c1)) / 35.0).epsilon(1e-12));
+  CHECK(c.residence.median == Approx((5.0 + 0.5 * double(p0 + p1) / double(p1)) * 0.1 / 28.0).epsilon(1e-12));
+  CHECK_FALSE(c.cycle.median_open);
+  CHECK_FALSE(c.residence.median_open);
   // Net up through the bottom plane: all entries, less particle 1 falling back (p1) and
   // particle 2 falling through the whole tube into the gap (at n = 40 + 60 k: 17 times; after
   // n = 205, 14 times, one more than it came in from above then, at 20 + 60 k).
@@ -519,4 +528,60 @@ TEST_CASE("per-zone moments accumulate as 128-bit integers in two 64-bit words",
     for (int k = 0; k < zstat::size; ++k) expect[k] += z.v[k];
   }
   for (int k = 0; k < zstat::size; ++k) CHECK((st.get_moment(k) == expect[k]));
+}
+
+TEST_CASE("zone results from sampled particles: a skewed distribution's interpolated median, mean, std and fraction",
+          "[statistics]") {
+  // Two samples of 60 particles: 40 in the annulus, skewed (10 at -1.005, 5 at -0.205, 25 at
+  // +0.505 m/s: the median sits in the long tail's bin), 20 in the tube at 3.0025 m/s. All mid-bin
+  // in the 0.01 m/s histogram. By hand:
+  //  annulus median: 40 values, half = 20; 15 lie below the bin [0.50, 0.51) that holds the 25,
+  //    so linear inside it: 0.50 + (20 - 15) / 25 x 0.01 = 0.502 m/s (the bin centre would be 0.505);
+  //  mean = (10 (-1.005) + 5 (-0.205) + 25 (0.505)) / 40 = 1.55 / 40 = 0.03875 m/s;
+  //  sum v^2 per sample = 10 (1.010025) + 5 (0.042025) + 25 (0.255025) = 16.686 (in 1e-6 m^2/s^2:
+  //    16686000), mean square 0.41715, std = sqrt(0.41715 - 0.03875^2) = sqrt(0.4156484375);
+  //  tube: median in [3.00, 3.01) with half = 10 of 20: 3.005; std 0;
+  //  fractions of the particle-samples: 2/3 annulus, 1/3 tube, 0 elsewhere.
+  std::vector<Vec3<double>> x;
+  std::vector<double> vz;
+  auto add = [&](int n, const Vec3<double>& at, double v) { for (int i = 0; i < n; ++i) { x.push_back(at); vz.push_back(v); } };
+  add(10, in_annulus, -1.005);
+  add(5, in_annulus, -0.205);
+  add(25, in_annulus, 0.505);
+  add(20, in_tube, 3.0025);
+  ParticleStore<double> p(x.size());
+  place(p, x, vz);
+  const SpoutBed<double> bed{SpoutBedParams{}};
+  const RunStatistics<Mem> st(StatisticsLayout{}, 0, tally::size);
+  for (int rep = 0; rep < 2; ++rep) st.add_zone_sample(sample_zones(Kokkos::DefaultExecutionSpace(), p, bed, st.vz_hist));
+  CHECK((st.get_moment(zstat::vz2_sum + zone_annulus) == 2 * 16686000));
+  CHECK((st.get_moment(zstat::vz_sum + zone_annulus) == 2 * 1550000));
+  CHECK((st.get_moment(zstat::count + zone_annulus) == 80));
+  RunResult res;
+  collect_zone_results(st, res);
+  const ZoneResult& a = res.zones[zone_annulus];
+  const ZoneResult& t = res.zones[zone_tube];
+  CHECK(a.samples == 80);
+  CHECK(t.samples == 40);
+  CHECK(a.median_vz == Approx(0.502).margin(1e-12));
+  CHECK(a.median_vz_open == 0);
+  CHECK(a.mean_vz == Approx(0.03875).margin(1e-12));
+  CHECK(a.std_vz == Approx(std::sqrt(0.4156484375)).margin(1e-12));
+  CHECK(t.median_vz == Approx(3.005).margin(1e-12));
+  CHECK(t.mean_vz == Approx(3.0025).margin(1e-12));
+  // 0: the fixed-point square (9.015006, rounded) minus the mean's square (9.01500625) is < 0
+  // and clipped; the resolution of std from 1e-6 m^2/s^2 sums is ~sqrt(1e-6) = 1e-3 m/s
+  CHECK(t.std_vz == Approx(0.0).margin(1e-3));
+  CHECK(a.fraction == Approx(2.0 / 3.0).margin(1e-15));
+  CHECK(t.fraction == Approx(1.0 / 3.0).margin(1e-15));
+  CHECK(res.zones[zone_gap].fraction == 0.0);
+  CHECK(res.zones[zone_fountain].samples == 0);
+  CHECK(res.zones[zone_fountain].median_vz == 0.0);
+  // the histogram handed on: the annulus row holds 20, 10 and 50 counts in the three bins
+  REQUIRE(res.vz_hist.size() == std::size_t(num_zones * zstat::vz_bins));
+  std::int64_t annulus_total = 0;
+  for (int b = 0; b < zstat::vz_bins; ++b) annulus_total += res.vz_hist[std::size_t(zone_annulus * zstat::vz_bins + b)];
+  CHECK(annulus_total == 80);
+  // bin of v: 1 + floor((v + 10) / 0.01): 0.505 -> 1 + 1050 = 1051
+  CHECK(res.vz_hist[std::size_t(zone_annulus * zstat::vz_bins + 1051)] == 50);
 }
