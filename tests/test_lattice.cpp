@@ -181,6 +181,46 @@ TEST_CASE("lattice: mass is conserved in a closed box with Smagorinsky", "[latti
   CHECK(s.check().nonfinite == 0);
 }
 
+TEST_CASE("lattice: mass is conserved in a closed off-axis pipe, where the curved wall cuts links at q other than 1/2", "[lattice]") {
+  // The box above has halfway walls only (q = 1/2), where interpolated bounce-back adds no mass.
+  // Here a pipe of radius 4.6 cells about an axis 0.3, 0.2 cells off the cell lattice, closed at
+  // both ends (non-periodic box): its wall cuts links at many q_w. Without the mass correction of
+  // interpolated bounce-back the relative drift is ~1e-4 over these steps; with it, round-off.
+  const int n = 12, nz = 6;
+  auto geom = build_lattice_geometry<double, Mem>(PipeSdf{4.6, 0.5 * n + 0.3, 0.5 * n + 0.2}, cube(n, n, nz, false),
+                                                  LatticeInlet{}, 1.0);
+  REQUIRE(geom.n_links[link_noslip] > 0);
+  {   // the wall does cut links away from 1/2 (else this test would repeat the box's)
+    auto kind = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), geom.bnd_kind);
+    auto qw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), geom.bnd_q);
+    int off_half = 0;
+    for (int b = 0; b < geom.n_boundary; ++b)
+      for (int q = 1; q < d3q19::Q; ++q) off_half += kind(b, q) == link_noslip && std::fabs(qw(b, q) - 0.5) > 0.05;
+    CHECK(off_half > 100);
+  }
+  LatticeSolver<double, Kokkos::Serial> s(geom, unit_lattice(0.52, 0.15));   // tiny lattice: see Poiseuille
+  {
+    auto u = Kokkos::create_mirror_view(s.u);
+    auto r = Kokkos::create_mirror_view(s.rho);
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> d(-1, 1);
+    for (std::size_t c = 0; c < u.extent(0); ++c) {
+      r(c) = 1.0 + 0.01 * d(rng);
+      for (int k = 0; k < 3; ++k) u(c, k) = 0.05 * d(rng);
+    }
+    Kokkos::deep_copy(s.u, u);
+    Kokkos::deep_copy(s.rho, r);
+  }
+  s.set_equilibrium();
+  const long double m0 = total_mass(s);
+  s.step(500);
+  const long double m1 = total_mass(s);
+  const double drift = double(std::fabs(m1 - m0) / m0);
+  std::printf("[lattice] closed off-axis pipe: relative mass drift %.2e over 500 steps\n", drift);
+  CHECK(drift < 1e-12);
+  CHECK(s.check().nonfinite == 0);
+}
+
 TEST_CASE("lattice: a uniform flow stays uniform in a periodic box", "[lattice]") {
   auto geom = build_lattice_geometry<double, Mem>(AllGas{}, cube(7, 6, 5, true), LatticeInlet{}, 1.0);
   CHECK(geom.n_links[link_noslip] == 0);
@@ -338,6 +378,11 @@ TEST_CASE("lattice: the flagship jet runs stably with Smagorinsky", "[lattice]")
     const auto st = s.check();
     std::printf("[lattice] flagship step %lld: max Mach %.3f, max |rho - 1| %.3e\n", s.steps(), st.max_mach,
                 st.max_density_deviation);
+    // the field check's limits (RELIABILITY 8), after every block: finite, Mach <= 0.5, |rho - 1| <= 0.1
+    INFO("after step " << s.steps());
+    CHECK(st.nonfinite == 0);
+    CHECK(st.max_mach <= 0.5);
+    CHECK(st.max_density_deviation <= 0.1);
   }
   const auto t2 = std::chrono::steady_clock::now();
   // the jet has entered: fluid above the nozzle moves upward
