@@ -73,6 +73,20 @@ TEST_CASE("impact statistics come out exact on synthetic impacts", "[impact][sta
   CHECK(h(wall_distributor, istat::vn_sum) == 4995000000LL);
   CHECK(h(wall_distributor, istat::en_sum) == 500000LL * n);
   CHECK(h(wall_distributor, istat::et_sum) == 250000LL * n);
+  // sum of angles: each impact's angle rounded to 1e-6 rad on its own (the fixed-point unit), summed here
+  std::int64_t theta_sum = 0;
+  for (int k = 0; k < n; ++k) theta_sum += std::llround((5.5 + double(k % 9) * 10.0) * M_PI / 180.0 * 1e6);
+  CHECK(h(wall_distributor, istat::theta_sum) == theta_sum);
+  // the zone row (the gap) gets the same sums and histograms as the wall row
+  const int zr = num_walls + zone_gap;
+  CHECK(h(zr, istat::vn_sum) == 4995000000LL);
+  CHECK(h(zr, istat::theta_sum) == theta_sum);
+  CHECK(h(zr, istat::en_sum) == 500000LL * n);
+  CHECK(h(zr, istat::et_sum) == 250000LL * n);
+  for (int f = istat::angle_hist; f < istat::fields; ++f) CHECK(h(zr, f) == h(wall_distributor, f));
+  for (int r = 0; r < istat::rows; ++r)   // and no other row gets anything
+    if (r != wall_distributor && r != zr)
+      for (int f = 0; f < istat::fields; ++f) CHECK(h(r, f) == 0);
   // angles 5.5, 15.5, ... 85.5 deg fall in bins 1, 3, 5, ... 17; k % 9 == j for 112 or 111 values of k
   for (int b = 0; b < istat::angle_bins; ++b) {
     const int j = (b - 1) / 2;   // odd bin b = 1 + 2 j holds angle 5.5 + 10 j; j = 0 gets the extra k = 999
@@ -83,6 +97,48 @@ TEST_CASE("impact statistics come out exact on synthetic impacts", "[impact][sta
   // speeds 0 .. 9.99 m/s in 0.25 m/s bins: 25 per bin up to 5 m/s, the rest (500) in the open bin
   for (int b = 0; b + 1 < istat::speed_bins; ++b) CHECK(h(wall_distributor, istat::speed_hist + b) == 25);
   CHECK(h(wall_distributor, istat::speed_hist + istat::speed_bins - 1) == 500);
+}
+
+TEST_CASE("impact statistics through the push: one core at 2 m/s and 30 degrees onto the distributor", "[impact][statistics]") {
+  // v = (sqrt 3, 0, -1): |v| = 2 m/s at 30 degrees to the plate, normal speed exactly 1 m/s. No
+  // gravity, no drag: it meets the distributor (the gap zone: r = 10 mm < the tube's 25 mm,
+  // below its rim at 15 mm) mid-step. Expected by hand: count 1 in the distributor's row and in
+  // the gap's; vn_sum = 1 m/s / 1e-6 = 1000000; theta_sum = round(pi/6 / 1e-6) = 523599; the
+  // angle bin 30 / 5 = 6 (5-degree bins from the wall plane), the speed bin 1.0 / 0.25 = 4;
+  // e_n, e_t sums 0.9e6 and 0.8e6.
+  const double d = 1e-3, r = 0.5 * d, h0 = 0.2e-3;
+  const SpoutBed<double> bed{SpoutBedParams{}};
+  const QuiescentGas<double> gas;
+  const FixedRestitution<double> w = uniform_walls<double>(0.9, 0.8);
+  for (const bool measuring : {true, false}) {
+    ParticleStore<double> p(1);
+    load(p, {{{0.01, 0.0, r + h0}, {std::sqrt(3.0), 0.0, -1.0}, d}});
+    ImpactRecorder<Mem> rec("test");
+    const PushTally t = push_particles(Exec(), p, bed, gas, DragNone{}, IntegratorExponential{}, w,
+                                       params<double>(1e-3, {0, 0, 0}), rec.measuring(measuring));
+    CHECK(t.v[tally::impacts] == 1);   // resolved either way
+    const auto hh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rec.data);
+    INFO("measuring " << measuring);
+    if (!measuring) {   // the warm-up: nothing in the tables
+      for (int row = 0; row < istat::rows; ++row)
+        for (int f = 0; f < istat::fields; ++f) CHECK(hh(row, f) == 0);
+      continue;
+    }
+    for (const int row : {int(wall_distributor), num_walls + int(zone_gap)}) {
+      INFO("row " << row);
+      CHECK(hh(row, istat::count) == 1);
+      CHECK(hh(row, istat::vn_sum) == 1000000);
+      CHECK(hh(row, istat::theta_sum) == std::llround(M_PI / 6.0 * 1e6));
+      CHECK(hh(row, istat::en_sum) == 900000);
+      CHECK(hh(row, istat::et_sum) == 800000);
+      for (int b = 0; b < istat::angle_bins; ++b) CHECK(hh(row, istat::angle_hist + b) == (b == 6 ? 1 : 0));
+      for (int b = 0; b < istat::speed_bins; ++b) CHECK(hh(row, istat::speed_hist + b) == (b == 4 ? 1 : 0));
+    }
+    std::int64_t elsewhere = 0;
+    for (int row = 0; row < istat::rows; ++row)
+      if (row != wall_distributor && row != num_walls + zone_gap) elsewhere += hh(row, istat::count);
+    CHECK(elsewhere == 0);
+  }
 }
 
 TEST_CASE("zone velocity histogram gives the median of a known distribution", "[statistics]") {
