@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "push_harness.hpp"
+#include "two_way_coupling.hpp"
 
 using namespace spoutflow;
 using namespace spoutflow::test;
@@ -45,7 +46,59 @@ HostState<Real> run_steps(std::vector<HostParticle<Real>> init, const SpoutBed<R
   return read(p);
 }
 
+// Collects what deposit_drag gives the gas (sum of the forces, N) and where.
+struct CaptureDeposit {
+  Kokkos::View<double[6], Exec::memory_space> f;   // force x, y, z; position x, y, z of the last deposit
+  KOKKOS_INLINE_FUNCTION void deposit(const Vec3<double>& x, const Vec3<double>& F) const {
+    Kokkos::atomic_add(&f(0), F.x);
+    Kokkos::atomic_add(&f(1), F.y);
+    Kokkos::atomic_add(&f(2), F.z);
+    f(3) = x.x; f(4) = x.y; f(5) = x.z;
+  }
+};
+
 }  // namespace
+
+TEST_CASE("deposit_drag gives the gas minus the particle's drag impulse over the step, sign and size", "[push][drag][two-way]") {
+  // A 1 mm glass core (2500 kg/m^3) at rest in air blowing at u = 1 m/s along z, Stokes drag
+  // (lambda = 18 mu / (rho_p d^2)), no gravity, dt = 1 ms. Free flight from rest:
+  // v(dt) = u (1 - e^{-lambda dt}), so the particle gains m u (1 - e^{-lambda dt}) per step and
+  // the gas receives minus that per dt: F = -m u (1 - e^{-lambda dt}) / dt = -1.705774e-07 N.
+  const double d = 1e-3, rho_p = 2500.0, dt = 1e-3;
+  const double m = rho_p * M_PI / 6.0 * d * d * d;
+  const double lambda = 18.0 * mu_air / (rho_p * d * d);
+  const Vec3<double> x0{0.01, -0.02, 0.3};
+  auto deposited = [&](const auto& gas, Vec3<double> accel, double step) {
+    ParticleStore<double> p(1);
+    load(p, {{x0, {0, 0, 0}, d}});
+    CaptureDeposit dep{Kokkos::View<double[6], Exec::memory_space>("dep")};
+    deposit_drag(Exec(), p, gas, DragStokes{}, params<double>(step, accel, rho_p, rho_air, mu_air), dep);
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), dep.f);
+    CHECK(h(3) == x0.x);   // at the particle's start position
+    CHECK(h(4) == x0.y);
+    CHECK(h(5) == x0.z);
+    return Vec3<double>{h(0), h(1), h(2)};
+  };
+  const Vec3<double> F = deposited(UniformGas<double>{{0.0, 0.0, 1.0}}, {0, 0, 0}, dt);
+  const double expect = -m * 1.0 * (1.0 - std::exp(-lambda * dt)) / dt;
+  CHECK(expect == Approx(-1.705774e-07).epsilon(1e-6));
+  CHECK(F.z == Approx(expect).epsilon(1e-7));
+  CHECK(F.x == 0.0);
+  CHECK(F.y == 0.0);
+  // Still air and gravity a = -9.81 m/s^2: v(t) = (a / lambda)(1 - e^{-lambda t}); the drag
+  // impulse per unit mass is v(dt) - a dt, so the gas gets F = m (a dt - v(dt)) / dt, downward
+  // (a falling core drags the air down). A 50 um core and 10 ms: lambda dt = 0.52.
+  const double d2 = 50e-6, dt2 = 1e-2, a = -9.81;
+  const double m2 = rho_p * M_PI / 6.0 * d2 * d2 * d2, l2 = 18.0 * mu_air / (rho_p * d2 * d2);
+  ParticleStore<double> p(1);
+  load(p, {{x0, {0, 0, 0}, d2}});
+  CaptureDeposit dep{Kokkos::View<double[6], Exec::memory_space>("dep")};
+  deposit_drag(Exec(), p, QuiescentGas<double>{}, DragStokes{}, params<double>(dt2, {0, 0, a}, rho_p, rho_air, mu_air), dep);
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), dep.f);
+  const double v_dt = a / l2 * (1.0 - std::exp(-l2 * dt2));
+  CHECK(h(2) < 0.0);
+  CHECK(h(2) == Approx(m2 * (a * dt2 - v_dt) / dt2).epsilon(1e-7));
+}
 
 TEST_CASE("terminal velocity with Schiller-Naumann matches the independent force balance", "[push][drag]") {
   // PHYSICS.md V2 table, (rho_p, d, v_t): the independent solver must reproduce it first.
