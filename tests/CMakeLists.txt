@@ -4,7 +4,7 @@ include(Catch)
 
 add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp test_impact_models.cpp
                test_wall_models_push.cpp test_io.cpp test_restart.cpp test_particle_sort.cpp test_sdf_grid.cpp test_statistics.cpp
-               test_lattice.cpp test_lattice_run.cpp test_steady_state.cpp test_lattice_walls.cpp)
+               test_lattice.cpp test_lattice_run.cpp test_steady_state.cpp test_lattice_walls.cpp test_scene_setup.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # test_io.cpp reads checkpoints with the HDF5 C API itself, independently of H5In.
@@ -23,12 +23,14 @@ endif()
 set(_cli $<TARGET_FILE:spoutflow>)
 add_test(NAME cli.help COMMAND ${_cli} --help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "run.*validate")
-add_test(NAME cli.validate_flagship COMMAND ${_cli} validate ${PROJECT_SOURCE_DIR}/scenes/wurster.toml)
-set_tests_properties(cli.validate_flagship PROPERTIES PASS_REGULAR_EXPRESSION "valid")
-add_test(NAME cli.missing_scene COMMAND ${_cli} run ${PROJECT_SOURCE_DIR}/scenes/no-such-scene.toml)
-set_tests_properties(cli.missing_scene PROPERTIES WILL_FAIL TRUE)
-add_test(NAME cli.bad_particles COMMAND ${_cli} run ${PROJECT_SOURCE_DIR}/scenes/wurster.toml --particles 0)
-set_tests_properties(cli.bad_particles PROPERTIES WILL_FAIL TRUE)
+# cli_expect.cmake checks the exit code and the message together.
+set(_expect ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+add_test(NAME cli.validate_flagship COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${PROJECT_SOURCE_DIR}/scenes/wurster.toml
+         -DRC=0 "-DMATCH=wurster\\.toml: valid\\. 150000 particles" -P ${_expect})
+add_test(NAME cli.missing_scene COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=run|${PROJECT_SOURCE_DIR}/scenes/no-such-scene.toml
+         -DRC=2 "-DMATCH=no-such-scene\\.toml.*cannot open scene file" -P ${_expect})
+add_test(NAME cli.bad_particles COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=run|${PROJECT_SOURCE_DIR}/scenes/wurster.toml|--particles|0
+         -DRC=2 "-DMATCH=--particles.*0 not in range" -P ${_expect})
 add_test(NAME cli.small_run COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-small -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_small_run.cmake)
 set_tests_properties(cli.small_run PROPERTIES FIXTURES_SETUP small_run_output)
@@ -46,6 +48,10 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py ${PROJECT_SOURCE_DIR}/tools/plot_run.py
                    ${CMAKE_CURRENT_BINARY_DIR}/cli-small/t2 ${CMAKE_CURRENT_BINARY_DIR}/plot-small)
   set_tests_properties(plot.small_run PROPERTIES FIXTURES_REQUIRED small_run_output SKIP_RETURN_CODE 77)
+  # the terminal velocity of one core in still air through the CLI, against Schiller-Naumann solved in the script
+  add_test(NAME cli.terminal_velocity
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_terminal_velocity.py ${_cli}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/scenes/terminal_core.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-terminal)
   add_test(NAME cli.restart COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-restart -DPYTHON=${Python3_EXECUTABLE}
            -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf.py -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.cmake)
