@@ -214,6 +214,8 @@ TEST_CASE("Particle and gas snapshots read back as written, with an XDMF index",
   CHECK(gr.nz == 4);
   CHECK(gr.dx == 0.005);
   CHECK(gr.origin == g.origin);
+  CHECK(gr.ux == g.ux);
+  CHECK(gr.uy == g.uy);
   CHECK(gr.uz == g.uz);
   CHECK(gr.solid == g.solid);
 

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -66,7 +67,19 @@ TEST_CASE("A frozen lattice field, saved and reused, gives the particles the sam
   CHECK(b.gas_report.field_from == reused.lattice.field_file);
   CHECK(b.gas_report.zone_uz == a.gas_report.zone_uz);
   CHECK(b.impacts == a.impacts);
-  for (int z = 0; z < num_zones; ++z) CHECK(b.zones[z].mean_vz == a.zones[z].mean_vz);
+  CHECK(a.impacts > 0);
+  // The particles' statistics compared where there are some: in 300 steps the cores (injected
+  // in the annulus) reach the gap but not yet the tube or the fountain, whose zones are empty
+  // (and would compare 0 == 0).
+  for (const int z : {int(zone_annulus), int(zone_gap)}) {
+    INFO("zone " << zone_name(z));
+    REQUIRE(a.zones[z].samples > 1000);
+    CHECK(b.zones[z].samples == a.zones[z].samples);
+    CHECK(b.zones[z].mean_vz == a.zones[z].mean_vz);
+    CHECK(b.zones[z].median_vz == a.zones[z].median_vz);
+    CHECK(b.zones[z].std_vz == a.zones[z].std_vz);
+  }
+  for (int z = 0; z < num_zones; ++z) CHECK(a.gas_report.zone_uz[z] != 0.0);   // the gas fills every zone
 
   SECTION("a field from another lattice is refused, naming the key") {
     Scene other = reused;
@@ -96,6 +109,13 @@ TEST_CASE("Transient and two-way coupling advance the gas with the particles", "
   CHECK(rw.gas_report.coupling == "two-way");
   // the particles' drag reaches the gas: the same scene without it ends with another field
   CHECK(rw.gas_report.zone_uz != rt.gas_report.zone_uz);
+  // and with the right sign: the cores fall through the annulus (they start there and, in 300
+  // steps, few reach the tube), so their drag pulls the annulus gas down: two-way u_z there is
+  // below the transient one (a drag deposited with the wrong sign pushes it up).
+  CHECK(rw.gas_report.zone_uz[zone_annulus] < rt.gas_report.zone_uz[zone_annulus]);
+  std::printf("[lattice] tube gas u_z: transient %.4f m/s, two-way %.4f m/s; annulus %.4f, %.4f\n",
+              rt.gas_report.zone_uz[zone_tube], rw.gas_report.zone_uz[zone_tube], rt.gas_report.zone_uz[zone_annulus],
+              rw.gas_report.zone_uz[zone_annulus]);
 }
 
 TEST_CASE("An unstable lattice is refused before the run, naming tau and the remedy", "[lattice][run]") {
