@@ -130,12 +130,14 @@ struct IntegratorExponentialMidpoint {
 // ---------------------------------------------------------------------------------------------
 // Sustained (resting or sliding) wall contact: the constrained state the push enters when a
 // contact's normal speed is below the rest speed. The wall takes the normal velocity and the
-// normal forcing; its normal force per unit mass is N = -(lambda (u - v_t) + a).n > 0 (gravity and
-// drag pushing into the wall), and with a Coulomb coefficient mu the tangential force is:
-//  - point mass (no spin carried): kinetic -mu N v_t/|v_t| while sliding; when that would stop
-//    the particle within the step, it stops (the distance lost is below |v_t| T / 2 with
-//    |v_t| <= mu N T) and is held while the tangential driving force |F| = |lambda u_t + a_t|
-//    is at most mu N, else it slides from rest along F;
+// normal forcing; its normal force per unit mass is N = -(lambda (u - v_t) + a).n - curv > 0 (gravity,
+// drag and the turn a curved wall imposes pushing into the wall), and with a Coulomb coefficient mu the tangential force is:
+//  - point mass (no spin carried): kinetic -mu N v_t/|v_t| while sliding; when the slide would
+//    end (reverse) within the step, it stops at the step's start (it then had |v_t| below the
+//    step's tangential deceleration times T, so this loses O(T) once per stop; when drag rather
+//    than friction reverses it the lost velocity is not bounded by mu N T) and is held while the
+//    tangential driving force |F| = |lambda u_t + a_t| is at most mu N, else it slides from rest
+//    along F;
 //  - solid sphere carrying spin (I = (2/5) m R^2): kinetic -mu N s/|s| against the contact-point
 //    slip s = v_t - R omega x n, which it removes at (7/2) mu N (plus the other forcing), with
 //    the torque -(5/(2R)) n x f on omega; when the slip would end within the step the sticking
@@ -184,15 +186,17 @@ KOKKOS_INLINE_FUNCTION Segment constrained_segment(const Vec3<Real>& x, const Ve
 
 // The segment of a particle in sustained contact with a wall of unit normal n and Coulomb
 // coefficient mu (0: frictionless), over at most T seconds, from x with velocity v; u, a, lambda
-// as for free flight. With Rotation, spin.w0, spin.kappa and spin.inv_r hold the spin at x, its
+// as for free flight; curv is what the wall's curvature adds to the normal forcing along the
+// slide (-v_t^2/R on a concave wall: the normal force, and so the friction, grows by v_t^2/R).
+// With Rotation, spin.w0, spin.kappa and spin.inv_r hold the spin at x, its
 // relaxation rate and 1/R on entry; spin is left describing omega along the returned segment.
 template <bool Rotation, class Segment, class Real>
 KOKKOS_INLINE_FUNCTION Segment contact_segment(const Vec3<Real>& x, const Vec3<Real>& v, const Vec3<Real>& n,
-                                               const Vec3<Real>& u, const Vec3<Real>& a, Real lambda, Real mu, Real T,
-                                               SpinPath<Real>& spin) {
+                                               const Vec3<Real>& u, const Vec3<Real>& a, Real lambda, Real mu,
+                                               Real curv, Real T, SpinPath<Real>& spin) {
   const Vec3<Real> zero{Real(0), Real(0), Real(0)};
   Vec3<Real> vt = v - n * dot(v, n);
-  const Real muN = mu * kmath::max(-dot(lambda * (u - vt) + a, n), Real(0));
+  const Real muN = mu * kmath::max(-(dot(lambda * (u - vt) + a, n) + curv), Real(0));
   spin.mode = spin_free;
   if (!(muN > Real(0))) return constrained_segment<Segment>(x, vt, u, a, lambda, n);
   if (!Rotation) {

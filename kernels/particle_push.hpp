@@ -41,7 +41,7 @@ struct PushParams {
   Real rest_speed = Real(0.01);    // m/s: a contact slower than this (normal speed, in or out) rests or slides
   Real min_advance = Real(0.2);    // least trace advance, as a fraction of the radius
   int max_impacts = 32;            // impacts resolved per particle-step
-  int max_trace = 512;             // SDF evaluations per particle-step
+  int max_trace = 512;             // trace advances per particle-step (each may add a bisection of <= 64)
   Real max_speed = Real(1e4);      // m/s; faster is a numerical failure (30 x the speed of sound)
 };
 
@@ -87,15 +87,36 @@ KOKKOS_INLINE_FUNCTION bool back_onto_held_wall(const Bed& bed, Vec3<Real> x, Re
   return false;
 }
 
-// The velocity turned into the plane of the wall with normal n, its speed kept (the turn a curved
-// wall's normal force makes); a velocity already leaving the wall is returned as it is.
+// What following a curved wall adds to the normal forcing of a particle moving along it at v:
+// |v_t|^2 (dn/ds . e), e = v_t/|v_t|, the turn of the wall normal along the slide. On a concave
+// wall of radius R it is -|v_t|^2/R (the wall must push the particle round: it is pressed on,
+// and rubs, by v_t^2/R more); on a convex one +|v_t|^2/R. Estimated from the normal a distance
+// h ahead; 0 where the normal turns by more than ~25 degrees over h (an edge, another face).
+template <class Bed, class Real>
+KOKKOS_INLINE_FUNCTION Real curvature_forcing(const Bed& bed, const Vec3<Real>& x, const Vec3<Real>& n,
+                                              const Vec3<Real>& v, Real h) {
+  const Vec3<Real> vt = v - n * dot(v, n);
+  const Real s2 = dot(vt, vt);
+  if (!(s2 > Real(0))) return Real(0);
+  const Vec3<Real> e = vt * (Real(1) / kmath::sqrt(s2));
+  const Vec3<Real> n2 = bed.query(x + e * h).n;
+  if (dot(n2, n) < Real(0.9)) return Real(0);
+  return s2 * dot(n2 - n, e) / h;
+}
+
+// The velocity after the slide rule has lifted the particle by `lift` along the wall normal n:
+// turned into the wall's plane (the turn a curved wall's normal force makes), and with the work
+// of the normal forcing fn (per unit mass, < 0 into the wall) over the lift taken off its kinetic
+// energy. The tangent path took no such work, so without it the lift would gain fn * lift per
+// advance: a slide pressed on with N would speed up as if with a friction coefficient of
+// -adv/(2R) (the review measured +1.1 % energy over three swings of a pendulum).
 template <class Real>
-KOKKOS_INLINE_FUNCTION Vec3<Real> turned_along_wall(const Vec3<Real>& v, const Vec3<Real>& n) {
+KOKKOS_INLINE_FUNCTION Vec3<Real> turned_along_wall(const Vec3<Real>& v, const Vec3<Real>& n, Real fn, Real lift) {
   const Real vn = dot(v, n);
-  if (!(vn < Real(0))) return v;
-  const Vec3<Real> vt = v - n * vn;
-  const Real st = norm(vt);
-  return st > Real(0) ? vt * (norm(v) / st) : vt;
+  const Vec3<Real> w = vn < Real(0) ? v - n * vn : v;
+  const Real st = norm(w);
+  const Real speed = kmath::sqrt(kmath::max(dot(v, v) + Real(2) * fn * lift, Real(0)));
+  return st > Real(0) ? w * (speed / st) : w;
 }
 
 template <bool Rotation, class Exec, class Real, class Mem, class Drag, class Integrator, class Bed, class Gas,
@@ -169,10 +190,11 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         // Already in contact (left there by the previous step): a particle resting or sliding on
         // the wall continues on it without re-detecting the contact by bisection.
         const SdfHit<Real> hit = bed.query(xs);
-        const Real vn = dot(v, hit.n), fn = seg.normal_forcing(hit.n);
-        if (fn < Real(0) && kmath::abs(vn) <= P.rest_speed) {
+        const Real vn = dot(v, hit.n);
+        const Real curv = kmath::abs(vn) <= P.rest_speed ? curvature_forcing(bed, xs, hit.n, v, r) : Real(0);
+        if (seg.normal_forcing(hit.n) + curv < Real(0) && kmath::abs(vn) <= P.rest_speed) {
           seg = contact_segment<Rotation, Segment>(xs, v, hit.n, u, P.accel, lambda, walls.contact_friction(hit.face),
-                                                   remaining, spin);
+                                                   curv, remaining, spin);
           t.v[tally::resting] += 1;
           vmax = seg.max_speed(remaining);
           held = true;
@@ -191,17 +213,22 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         SdfHit<Real> on{};
         Vec3<Real> xp{};
         Real gp = 0;
-        // Held and dipping slowly (below the rest speed) into the same wall: still sliding on it.
-        if (held && back_onto_held_wall(bed, x1, g1, r, tol, Real(0.1) * min_adv, n_held, creased ? n_crease : n_held, on, xp, gp) &&
-            -dot(seg.velocity(t1), on.n) <= P.rest_speed) {
-          const Vec3<Real> v1 = turned_along_wall(seg.velocity(t1), on.n);
+        // Held, and still moving along the plane the segment is held to (inward speed below the
+        // rest speed against that plane's normal): still sliding on the same wall. Not the new
+        // normal: against it a slide at v on a wall of radius R dips at v^2 adv/(v_max R) from the
+        // curvature alone (7.5 m/s on the vessel would exceed the rest speed, stalling the slide).
+        const Vec3<Real> v_dip = seg.velocity(t1);
+        if (held && -dot(v_dip, n_held) <= P.rest_speed && (!creased || -dot(v_dip, n_crease) <= P.rest_speed) &&
+            back_onto_held_wall(bed, x1, g1, r, tol, Real(0.1) * min_adv, n_held, creased ? n_crease : n_held, on, xp, gp)) {
+          const Real fn_dip = dot(lambda * (u - v_dip) + P.accel, on.n);
+          const Vec3<Real> v1 = turned_along_wall(v_dip, on.n, fn_dip, dot(xp - x1, on.n));
           if (Rotation) spin.w0 = spin.at(t1, v1);
           remaining -= t1;
           ts = Real(0);
           xs = xp;
           g = gp;
           seg = contact_segment<Rotation, Segment>(xs, v1, on.n, u, P.accel, lambda, walls.contact_friction(on.face),
-                                                   remaining, spin);
+                                                   curvature_forcing(bed, xs, on.n, v1, r), remaining, spin);
           if (creased) {
             const Vec3<Real> other = dot(on.n, n_held) < dot(on.n, n_crease) ? n_held : n_crease;
             seg.crease(other, on.n);
@@ -228,10 +255,13 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         spin.mode = spin_free;
         remaining -= ta;
         ts = Real(0);
-        // A contact slower than the rest speed against a normal forcing into the wall is resting
-        // or sliding, not an impact (no Zeno bouncing): the same physical speed in float and double.
-        const Real fn = dot(lambda * (u - va) + P.accel, hit.n);   // normal forcing, same ODE for every integrator
-        const bool resting_in = vn >= Real(0) || (fn < Real(0) && -vn <= P.rest_speed);
+        // A contact slower than the rest speed against a normal forcing into the wall (the wall's
+        // curvature included) is resting or sliding, not an impact (no Zeno bouncing): the same
+        // physical speed in float and double.
+        const bool slow_in = -vn <= P.rest_speed;
+        const Real curv_in = slow_in ? curvature_forcing(bed, xs, hit.n, va, r) : Real(0);
+        const Real fn = dot(lambda * (u - va) + P.accel, hit.n) + curv_in;   // same ODE for every integrator
+        const bool resting_in = vn >= Real(0) || (fn < Real(0) && slow_in);
         Vec3<Real> vnew = va;
         if (!resting_in) {
           const CounterRng rng(P.seed, id(i), P.step, /*stream: walls*/ 2);
@@ -245,11 +275,13 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         }
         seg = Segment(xs, vnew, u, P.accel, lambda);
         const Real vn_out = dot(vnew, hit.n);
-        const Real fn_out = seg.normal_forcing(hit.n);
+        const bool slow_out = resting_in || vn_out <= P.rest_speed;
+        const Real curv_out = slow_out ? curvature_forcing(bed, xs, hit.n, vnew, r) : Real(0);
+        const Real fn_out = seg.normal_forcing(hit.n) + curv_out;
         const bool again = resting_in && held;   // still held: a re-contact, bounded by max_trace alone
         if (resting_in || (fn_out < Real(0) && vn_out <= P.rest_speed)) {
           seg = contact_segment<Rotation, Segment>(xs, vnew, hit.n, u, P.accel, lambda, walls.contact_friction(hit.face),
-                                                   remaining, spin);
+                                                   curv_out, remaining, spin);
           creased = again && dot(hit.n, n_held) < Real(0.99);
           if (creased) {
             seg.crease(n_held, hit.n);

@@ -357,15 +357,16 @@ TEST_CASE("Coulomb contact, point mass: a core on the distributor under gas drag
     const double mu = 0.3, u = -1.0, v0 = -0.1;
     const auto r = slide(mu, u, v0, d, dt, 100, false);
     const double vinf = u + mu * g_acc / lam;   // friction along +x while it moves along -x
-    const double t_stop = std::log((vinf - v0) / vinf) / lam;   // 0.0346 s
+    const double t_stop = std::log((vinf - v0) / vinf) / lam;   // 0.0355 s
     const double x_stop = vinf * t_stop + (v0 - vinf) * (1 - std::exp(-lam * t_stop)) / lam;
     for (int s : {4, 19, 29}) {
       const double t = dt * (s + 1);
       INFO("t = " << t);
       CHECK(r.vx[s] == Approx(vinf + (v0 - vinf) * std::exp(-lam * t)).epsilon(1e-9));
     }
-    // stopped within the step that reaches t_stop, up to |v| dt/2 <= mu g dt^2 short of x_stop
-    for (std::size_t s = std::size_t(std::ceil(t_stop / dt)); s < r.x.size(); ++s) {
+    // stopped at the start of the step that would reach t_stop (step 35, reported after it: index
+    // 35 is the first at rest), up to |v| dt/2 <= mu g dt^2 short of x_stop
+    for (std::size_t s = std::size_t(std::floor(t_stop / dt)); s < r.x.size(); ++s) {
       CHECK(r.vx[s] == 0.0);
       CHECK(r.x[s] == r.x.back());
     }
@@ -410,8 +411,8 @@ TEST_CASE("Coulomb contact with spin: sliding ends in rolling at 5/7 of the laun
   SECTION("uniform gas, Stokes drag and Stokes spin torque: rolls from rest towards (3/7) u at the rate (5/3) lambda") {
     // Rolling (v = R omega_y) with dv/dt = lambda (u - v) + f and (2/5) R^2 d(omega)/dt =
     // -(2/5) R^2 kappa omega - R f, kappa = (10/3) lambda: (7/5) dv/dt = lambda u - (lambda + 2 kappa/5) v,
-    // so v = (3/7) u (1 - exp(-(5/3) lambda t)). The friction needed, at most (4/7) lambda |u| =
-    // 1.5 m/s^2, stays below mu g = 2.94: it rolls, where a point mass is held (lambda |u| = 2.6 < mu g).
+    // so v = (3/7) u (1 - exp(-(5/3) lambda t)). The friction needed grows towards (4/7) lambda |u| =
+    // 1.5 m/s^2 (1.40 by t = 0.1 s) and stays below mu g = 2.94: it rolls, where a point mass is held (lambda |u| = 2.6 < mu g).
     const double dd = 1e-4, lam = stokes_rate(dd), u = -0.2, dt = 1e-3;   // lambda = 13.0 /s
     const auto r = slide(0.3, u, 0.0, dd, dt, 100, true);
     for (int s : {9, 49, 99}) {
@@ -425,26 +426,18 @@ TEST_CASE("Coulomb contact with spin: sliding ends in rolling at 5/7 of the laun
   }
 }
 
-TEST_CASE("sliding on a curved wall: a core pressed on the vessel wall swings as a frictionless pendulum",
-          "[impact][contact]") {
-  // A 1 mm core touches the inside of the vessel wall (radius R = 0.075 m) on the +x side, with a
-  // body acceleration a = 9.81 m/s^2 along +x pressing it on, no gas drag, a frictionless wall,
-  // and 1 m/s along +y. Its centre moves on the circle of radius rho = R - r: a pendulum with
-  // "gravity" along +x, pressed on by a cos(phi) + v^2/rho > 0 at every angle it reaches, so it
-  // never leaves the wall. Amplitude: v0^2/2 = a rho (1 - cos phi_max); period
-  // T = 4 sqrt(rho/a) K(sin(phi_max/2)), K computed here by the arithmetic-geometric mean.
-  // Each 5 ms step slides 5 mm along a wall that curves away from the tangent path by s^2/(2 rho):
-  // before the slide rule each 0.2 r advance re-found the wall by bisection and the trace budget
-  // ran out within a step (truncated, the particle stopped); now it is kept on the wall.
-  const double d = 1e-3, r = 0.5 * d, R = 0.075, rho = R - r, a = 9.81, v0 = 1.0, dt = 5e-3;
-  const double phi_max = std::acos(1 - v0 * v0 / (2 * a * rho));
-  double ag = 1.0, gg = std::cos(0.5 * phi_max);   // K(k) = pi / (2 AGM(1, sqrt(1 - k^2)))
-  for (int k = 0; k < 30; ++k) {
-    const double an = 0.5 * (ag + gg);
-    gg = std::sqrt(ag * gg);
-    ag = an;
-  }
-  const double period = 4 * std::sqrt(rho / a) * M_PI / (2 * ag);   // 0.61 s
+namespace {
+
+// A 1 mm core on the inside of the vessel wall (radius R = 0.075 m) at +x, a body acceleration
+// a = 9.81 m/s^2 along +x, no gas drag, a frictionless wall, launched at v0 along +y: its centre
+// moves on the circle rho = R - r, pressed on by a cos(phi) + v^2/rho > 0 wherever it goes (a
+// pendulum with "gravity" along +x, or a loop when v0^2 > 5 a rho). Energy per unit mass
+// E = v^2/2 - a x is conserved. Records the angle (unwrapped) and checks every step.
+struct Swing {
+  std::vector<double> t, phi;
+};
+Swing swing_on_vessel_wall(double v0, double dt, int steps) {
+  const double d = 1e-3, r = 0.5 * d, rho = 0.075 - r, a = 9.81;
   const SpoutBed<double> bed(SpoutBedParams{});
   const QuiescentGas<double> gas;
   const auto walls = uniform_walls<double>(0.9, 1.0);
@@ -452,29 +445,118 @@ TEST_CASE("sliding on a curved wall: a core pressed on the vessel wall swings as
   const double tol = double(default_contact_tol<double>()) * r;
   load(p, std::vector<HostParticle<double>>{{{rho - 0.5 * tol, 0.0, 0.3}, {0.0, v0, 0.0}, d}});
   auto prm = params<double>(dt, {a, 0, 0});
-  const double e0 = 0.5 * v0 * v0 - a * (rho - 0.5 * tol);   // energy per unit mass
-  double phi_top = 0, t_back = -1, y_prev = 0;
-  const int steps = int(std::ceil(1.2 * period / dt));
+  const double e0 = 0.5 * v0 * v0 - a * (rho - 0.5 * tol);
+  Swing out;
+  double phi = 0;
   for (int s = 0; s < steps; ++s) {
     prm.step = std::uint64_t(s);
     const PushTally t = push_particles(Exec(), p, bed, gas, DragNone{}, IntegratorExponential{}, walls, prm);
     const auto st = read(p);
     const Vec3<double> x = st.p[0].x, v = st.p[0].v;
-    INFO("step " << s << ": x " << x.x << " " << x.y << " " << x.z << ", v " << v.x << " " << v.y << " " << v.z);
+    INFO("v0 " << v0 << ", step " << s << ": x " << x.x << " " << x.y << " " << x.z << ", v " << v.x << " " << v.y);
     REQUIRE(t.v[tally::truncated] == 0);
     REQUIRE(t.v[tally::impacts] == 0);   // contact all the way: no grazing micro-impacts
     REQUIRE(st.status[0] == status_active);
-    CHECK(std::hypot(x.x, x.y) <= rho + 1e-15);   // never inside the wall (phi >= r, to rounding)
+    CHECK(std::hypot(x.x, x.y) <= rho + 1e-15);              // never inside the wall (phi >= r, to rounding)
     CHECK(std::hypot(x.x, x.y) == Approx(rho).margin(tol));   // and never off it
     CHECK(x.z == 0.3);
-    // first order in the 0.2 r / rho = 1.3 mrad advance between re-projections: 1 % is generous
-    CHECK(0.5 * dot(v, v) - a * x.x == Approx(e0).margin(1e-2 * 0.5 * v0 * v0));
-    phi_top = std::max(phi_top, std::atan2(x.y, x.x));
-    if (t_back < 0 && y_prev < 0 && x.y >= 0) t_back = dt * (s - y_prev / (x.y - y_prev));   // back through phi = 0
-    y_prev = x.y;
+    // The slide rule keeps the speed through each turn and takes off the work of the lift, so
+    // what is left is third order in the 0.2 r advance per re-projection: 1e-4 of v0^2/2 over
+    // hundreds of re-projections (without the lift's work: +0.5 % per pendulum swing).
+    CHECK(0.5 * dot(v, v) - a * x.x == Approx(e0).margin(1e-4 * 0.5 * v0 * v0));
+    const double step_phi = std::remainder(std::atan2(x.y, x.x) - phi, 2 * M_PI);
+    phi += step_phi;
+    out.t.push_back(dt * (s + 1));
+    out.phi.push_back(phi);
   }
-  CHECK(phi_top == Approx(phi_max).margin(0.02));   // 71.6 degrees, within 1.1 degrees
-  CHECK(t_back == Approx(period).epsilon(0.02));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("sliding on a curved wall: a core pressed on the vessel wall swings or loops as a frictionless bead",
+          "[impact][contact]") {
+  const double r = 0.5e-3, rho = 0.075 - r, a = 9.81;
+  SECTION("1 m/s: a pendulum, amplitude and period from the complete elliptic integral") {
+    // v0^2/2 = a rho (1 - cos phi_max); T = 4 sqrt(rho/a) K(sin(phi_max/2)), K = pi/(2 AGM(1, cos(phi_max/2))).
+    // Each 5 ms step slides 5 mm along a wall that curves away from the tangent path by s^2/(2 rho);
+    // before the slide rule each 0.2 r advance re-found the wall by bisection and the trace budget
+    // ran out in the first step.
+    const double v0 = 1.0, dt = 5e-3;
+    const double phi_max = std::acos(1 - v0 * v0 / (2 * a * rho));
+    double ag = 1.0, gg = std::cos(0.5 * phi_max);
+    for (int k = 0; k < 30; ++k) {
+      const double an = 0.5 * (ag + gg);
+      gg = std::sqrt(ag * gg);
+      ag = an;
+    }
+    const double period = 4 * std::sqrt(rho / a) * M_PI / (2 * ag);   // 0.606 s
+    const Swing s = swing_on_vessel_wall(v0, dt, int(std::ceil(1.2 * period / dt)));
+    double top = 0, t_back = -1;
+    for (std::size_t k = 0; k < s.phi.size(); ++k) {
+      top = std::max(top, s.phi[k]);
+      if (t_back < 0 && k > 0 && s.phi[k - 1] < 0 && s.phi[k] >= 0)   // back through phi = 0, upwards
+        t_back = s.t[k - 1] + (s.t[k] - s.t[k - 1]) * (-s.phi[k - 1]) / (s.phi[k] - s.phi[k - 1]);
+    }
+    CHECK(top == Approx(phi_max).margin(0.02));   // 71.6 degrees, within 1.1 degrees
+    CHECK(t_back == Approx(period).epsilon(0.02));
+  }
+  SECTION("10 m/s: loops round the vessel, in the time of the energy integral") {
+    // v(phi) = sqrt(v0^2 - 2 a rho (1 - cos phi)); one loop takes rho * integral of dphi / v(phi)
+    // over 2 pi (Simpson, 2000 intervals). The curvature alone gives the tangent path an inward
+    // speed v^2 adv/(v rho) = 2.7 cm/s at the dip, above the rest speed: a slide rule that judged
+    // the dip against the new normal stalled here (every step truncated, the core stuck).
+    const double v0 = 10.0, dt = 5e-4;
+    const int n = 2000;
+    double integral = 0;
+    for (int k = 0; k <= n; ++k) {
+      const double ph = 2 * M_PI * k / n, w = (k == 0 || k == n) ? 1 : (k % 2 ? 4 : 2);
+      integral += w / std::sqrt(v0 * v0 - 2 * a * rho * (1 - std::cos(ph)));
+    }
+    const double t_loop = rho * integral * (2 * M_PI / n) / 3;   // 0.0471 s
+    const Swing s = swing_on_vessel_wall(v0, dt, int(std::ceil(2.2 * t_loop / dt)));
+    double t_two = -1;
+    for (std::size_t k = 1; k < s.phi.size() && t_two < 0; ++k)
+      if (s.phi[k - 1] < 4 * M_PI && s.phi[k] >= 4 * M_PI)
+        t_two = s.t[k - 1] + (s.t[k] - s.t[k - 1]) * (4 * M_PI - s.phi[k - 1]) / (s.phi[k] - s.phi[k - 1]);
+    CHECK(t_two == Approx(2 * t_loop).epsilon(0.01));
+  }
+}
+
+TEST_CASE("Coulomb contact on a curved wall: a core sliding round the vessel wall slows as v0/(1 + mu v0 t/rho)",
+          "[impact][contact]") {
+  // No gravity, no gas: only the wall holds the core on its circle (rho = R - r), with the normal
+  // force N = v^2/rho, so kinetic friction gives dv/dt = -mu v^2/rho and v = v0/(1 + mu v0 t/rho).
+  // Without the curvature term in the normal forcing the contact would have N = 0: no friction
+  // (and no sustained contact at all, only grazing impacts).
+  const double d = 1e-3, r = 0.5 * d, rho = 0.075 - r, mu = 0.3, v0 = 1.0, dt = 1e-3;
+  WallModel<double> m{};
+  m.normal = NormalLaw::fixed;
+  m.tangential = TangentialLaw::friction;
+  m.e_n = 0.7;
+  m.friction = mu;
+  WallModelSet<double> walls{};
+  for (auto& w : walls.wall) w = m;
+  const SpoutBed<double> bed(SpoutBedParams{});
+  const QuiescentGas<double> gas;
+  ParticleStore<double> p(1);
+  const double tol = double(default_contact_tol<double>()) * r;
+  load(p, std::vector<HostParticle<double>>{{{rho - 0.5 * tol, 0.0, 0.3}, {0.0, v0, 0.0}, d}});
+  auto prm = params<double>(dt, {0, 0, 0});
+  for (int s = 0; s < 100; ++s) {
+    prm.step = std::uint64_t(s);
+    const PushTally t = push_particles(Exec(), p, bed, gas, DragNone{}, IntegratorExponential{}, walls, prm);
+    const auto st = read(p);
+    const Vec3<double> x = st.p[0].x, v = st.p[0].v;
+    const double time = dt * (s + 1), expect = v0 / (1 + mu * v0 * time / rho);
+    INFO("step " << s << ": x " << x.x << " " << x.y << ", |v| " << norm(v) << ", expected " << expect);
+    REQUIRE(t.v[tally::truncated] == 0);
+    REQUIRE(t.v[tally::impacts] == 0);
+    CHECK(std::hypot(x.x, x.y) == Approx(rho).margin(tol));
+    CHECK(std::abs(dot(v, x)) <= 0.2 * r / rho * norm(v) * rho);   // along the wall, to the turn of one 0.2 r advance
+    // the friction direction is frozen over each 0.2 r advance (1.3 mrad of turn): 1e-3 is ample
+    CHECK(norm(v) == Approx(expect).epsilon(1e-3));
+  }
 }
 
 TEST_CASE("rest threshold is a speed: float and double bounce the same number of times per landing",
