@@ -248,7 +248,14 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         }
         // The wall being entered is the one nearest the point just past the contact: at a corner
         // the nearest wall at the safe point may be the other one (the one the particle rests on).
-        const SdfHit<Real> hit = bed.query(seg.position(tb));
+        SdfHit<Real> hit = bed.query(seg.position(tb));
+        if (held && dot(hit.n, n_held) >= Real(0.99)) {
+          // Held in a corner, the held wall can still be the nearest at the contact (both within
+          // the tolerance): the wall entered is the one the path went into, at x1. Taking the
+          // held one restarted the same slide at the same point until the trace budget ran out.
+          const SdfHit<Real> deep = bed.query(x1);
+          if (dot(deep.n, n_held) < Real(0.99)) hit = deep;
+        }
         const Vec3<Real> va = seg.velocity(ta);
         const Real vn = dot(va, hit.n);
         if (Rotation) spin.w0 = spin.at(ta, va);
