@@ -1,6 +1,8 @@
 // checkpoint.cpp: the checks a checkpoint passes before any of its state is used.
 #include "checkpoint.hpp"
 
+#include "scene.hpp"   // SceneError, restart_changeable_keys
+
 #include <sstream>
 
 namespace spoutflow {
@@ -29,10 +31,14 @@ CheckpointReader::CheckpointReader(const std::string& path, const std::string& s
   if (v != version)
     throw IoError(path + ": written by spoutflow " + v + ", this is " + version +
                   ": restart with the version that wrote it, or start the run again");
+  // A readable checkpoint of another scene is a wrong input, not a failed read: SceneError
+  // (exit code 2 in the CLI), where a damaged file, another format or version are IoError (4).
   const std::string there = in_.attribute_string("scene");
   if (there != scene_text)
-    throw IoError(path + ": from another scene: " + first_difference(scene_text, there) +
-                  " (only run.duration, run.steps and [output] may change at a restart)");
+    throw SceneError(path + ": from another scene: " + first_difference(scene_text, there) +
+                     " (a restart may change only " + restart_changeable_keys() +
+                     "; every other key, and the options that set one: -n, --seed, --warmup, --precision, must be "
+                     "as in the run that wrote it)");
 }
 
 std::string CheckpointReader::shape_text(const std::vector<std::size_t>& dims) {

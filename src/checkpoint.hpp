@@ -4,10 +4,10 @@
 //
 // The run lists its state once, in one function that calls `ar.io(name, ...)` for every array;
 // the writer and the reader both pass through that function, so what is saved is what is
-// restored. A checkpoint is refused (IoError) when its format or spoutflow version differs,
-// when its content hash fails (damaged or truncated), or when it comes from another scene: it
-// stores the scene's state text (every key that changes the physics, scene_state_text) and the
-// message names the first key that differs.
+// restored. A checkpoint is refused (IoError) when its format or spoutflow version differs or
+// its content hash fails (damaged or truncated), and (SceneError: bad input) when it comes from
+// another scene: it stores the scene's state text (every key that changes the physics,
+// scene_state_text) and the message names the first key that differs.
 //
 // Arrays are stored in one order whatever the backend: a rank-2 View (i, j) becomes a (rows,
 // cols) dataset in row-major order (HDF5's own), read back into the View's layout element by

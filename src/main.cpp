@@ -4,7 +4,10 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -47,6 +50,52 @@ void apply_overrides(spoutflow::Scene& s, const RunArgs& a) {
   spoutflow::validate_scene(s);
 }
 
+// A word as a POSIX shell reads it back: as it is when it is made of plain characters, else in
+// single quotes (a ' inside becomes '\'').
+std::string shell_word(const std::string& w) {
+  const bool plain = !w.empty() && std::all_of(w.begin(), w.end(), [](unsigned char c) {
+    return std::isalnum(c) || (c != 0 && std::strchr("_./:=,+-@%", c) != nullptr);
+  });
+  if (plain) return w;
+  std::string out = "'";
+  for (const char c : w) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// The shortest decimal that reads back as v, so a value given on the command line is repeated
+// as the user would have typed it (0.02, not 0.0200000000000000004).
+std::string exact(double v) {
+  char buf[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+// A simulated time for a message: 6 digits (150 steps of 5e-4 s are 0.075000000000000011 s exactly).
+std::string seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", t);
+  return buf;
+}
+
+// The command that continues a run from its checkpoint, to be run from the same folder as it
+// is printed: the program as it was invoked, the scene, every option that overrode a key of the
+// scene's state (a restart with another value is refused), the output options (so the restart
+// writes beside the checkpoint and continues its snapshot series), and a concrete longer time.
+// --threads, --quiet and --kokkos-* change nothing a restart checks and are left to the user.
+std::string restart_command(const std::string& program, const RunArgs& a, const std::string& checkpoint, double t_end) {
+  std::string c = shell_word(program) + " run " + shell_word(a.scene);
+  if (a.particles) c += " -n " + std::to_string(*a.particles);
+  if (a.warmup) c += " --warmup " + exact(*a.warmup);
+  if (a.seed) c += " --seed " + std::to_string(*a.seed);
+  if (a.precision) c += " --precision " + *a.precision;
+  if (a.out) c += " --out " + shell_word(*a.out);
+  if (a.snapshots) c += " --snapshots " + exact(*a.snapshots);
+  return c + " --restart " + shell_word(checkpoint) + " --time " + seconds(2.0 * t_end);
+}
+
 // summary.json, impacts.csv, zones.csv and the statistics tables of one run, each written atomically.
 void write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
   spoutflow::write_file_atomic(dir + "/summary.json", spoutflow::summary_json(r));
@@ -55,7 +104,7 @@ void write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
   for (const auto& [name, text] : spoutflow::statistics_tables(r)) spoutflow::write_file_atomic(dir + "/" + name, text);
 }
 
-int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
+int do_run(const std::string& program, const RunArgs& a, const std::vector<std::string>& kokkos_args) {
   spoutflow::Scene s = spoutflow::load_scene(a.scene);
   apply_overrides(s, a);
   spoutflow::prepare_output_dir(s.output_dir);
@@ -68,6 +117,9 @@ int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
   write_run_outputs(s.output_dir, r);
   const std::string path = s.output_dir + "/summary.json";
   if (!a.quiet) std::cerr << "\n";
+  if (r.restart_step > 0)
+    std::cout << "continued from step " << r.restart_step << " (t = " << seconds(double(r.restart_step) * s.dt)
+              << " s) of " << a.restart << "; this run: steps " << r.restart_step + 1 << " to " << r.steps << "\n";
   spoutflow::print_summary(r, std::cout);
   std::cout << "summary written to " << path << " (tables: impacts.csv, zones.csv";
   for (const auto& t : spoutflow::statistics_tables(r)) std::cout << ", " << t.first;
@@ -76,8 +128,9 @@ int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
     std::cout << r.snapshots << " particle snapshots in " << s.output_dir << "/snapshots (ParaView: open "
               << s.output_dir << "/particles.xdmf)\n";
   if (!r.checkpoint.empty())
-    std::cout << "checkpoint: " << r.checkpoint << " (continue with: spoutflow run " << a.scene
-              << " --restart " << r.checkpoint << " --time <longer>)\n";
+    // The command on a line of its own, to be copied whole.
+    std::cout << "checkpoint: " << r.checkpoint << " (continue with any --time above " << seconds(r.simulated_time)
+              << " s:)\n  " << restart_command(program, a, r.checkpoint, r.simulated_time) << "\n";
   if (r.errors > 0 || r.wall_violations > 0) {
     std::cerr << "spoutflow: numerical failure: " << r.errors << " particles became non-finite, " << r.wall_violations
               << " ended inside a wall\n";
@@ -162,7 +215,8 @@ int main(int argc, char** argv) {
              "checkpoint.h5 and any snapshots");
   add_run_options(run);
   run->add_option("--restart", ra.restart,
-                  "continue from a checkpoint of the same scene (run.duration, run.steps and [output] may differ)")
+                  "continue from a checkpoint of the same scene and options (a restart may change only " +
+                      spoutflow::restart_changeable_keys() + ")")
       ->check(CLI::ExistingFile);
   CLI::App* cmp = app.add_subcommand("compare", "run a scene once per wall-impact model and tabulate the velocities");
   add_run_options(cmp);
@@ -194,7 +248,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (run->parsed()) return do_run(ra, kokkos_args);
+    if (run->parsed()) return do_run(argv[0], ra, kokkos_args);
     if (cmp->parsed()) return do_compare(ra, models, kokkos_args);
     return do_validate(vpath);
   } catch (const spoutflow::ResourceError& e) {

@@ -1275,16 +1275,44 @@ Scene load_scene(const std::string& path) {
 
 void validate_scene(const Scene& s) { check(s, Report(s.source)); }
 
+namespace {
+
+// The keys a restart may change, the one list (scene_state_text leaves them out; the refusal,
+// `spoutflow run --help` and the README quote restart_changeable_keys()). Each changes how long
+// the run goes (duration, steps), only the memory order of the particles (sort_interval:
+// particle_sort.hpp), only when the summary warns (statistics.precision), or what is written
+// where ([output]), never what a particle does. key nullptr: every key of the table.
+struct RestartChangeable {
+  const char* section;
+  const char* key;
+};
+constexpr RestartChangeable restart_changeable[] = {
+    {"run", "duration"}, {"run", "steps"}, {"run", "sort_interval"}, {"statistics", "precision"}, {"output", nullptr}};
+
+bool restart_may_change(const std::string& section, const std::string& key) {
+  for (const RestartChangeable& c : restart_changeable)
+    if (section == c.section && (c.key == nullptr || key == c.key)) return true;
+  return false;
+}
+
+}  // namespace
+
+std::string restart_changeable_keys() {
+  std::string out;
+  constexpr std::size_t n = sizeof restart_changeable / sizeof restart_changeable[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    const RestartChangeable& c = restart_changeable[i];
+    out += i == 0 ? "" : i + 1 == n ? " and " : ", ";
+    out += c.key ? std::string(c.section) + "." + c.key : "[" + std::string(c.section) + "]";
+  }
+  return out;
+}
+
 std::string scene_state_text(const Scene& s) {
   std::string out;
   for (const Section& sec : schema()) {
-    if (sec.name == "output") continue;
     for (const Key& k : sec.keys) {
-      // sort_interval only reorders the particles (particle_sort.hpp): a restart may change it
-      if (!k.load || (sec.name == "run" && (k.name == "duration" || k.name == "steps" || k.name == "sort_interval")))
-        continue;
-      // statistics.precision only sets when the summary warns
-      if (sec.name == "statistics" && k.name == "precision") continue;
+      if (!k.load || restart_may_change(sec.name, k.name)) continue;
       out += sec.name + "." + k.name + " = " + show(k.load(s), 17) + "\n";
     }
   }

@@ -157,10 +157,13 @@ Scene load_scene(const std::string& path);
 void validate_scene(const Scene& s);
 
 // Every key that changes what a run computes, one `table.key = value` line each, reals exact:
-// all keys but run.duration, run.steps, run.sort_interval (it only reorders), statistics.precision
-// (it only sets when the summary warns) and [output]. A
-// checkpoint stores it to refuse a restart under another scene.
+// all keys but those a restart may change (restart_changeable_keys). A checkpoint stores it to
+// refuse a restart under another scene.
 std::string scene_state_text(const Scene& s);
+
+// The keys a restart may change, as text for messages and help: "run.duration, run.steps, ...
+// and [output]". The list itself is in scene.cpp (restart_changeable), and only there.
+std::string restart_changeable_keys();
 
 const char* to_string(Precision);
 const char* to_string(IntegratorKind);

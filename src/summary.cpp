@@ -180,6 +180,7 @@ std::string summary_json(const RunResult& r) {
     << ",\n  \"drag\": " << quoted(r.drag) << ",\n  \"gas\": " << quoted(r.gas) << ",\n";
   o << "  \"wall_path\": " << quoted(r.walls) << ",\n  \"rotation\": " << (r.rotation ? "true" : "false") << ",\n";
   o << "  \"particles\": " << r.particles << ",\n  \"steps\": " << r.steps << ",\n";
+  o << "  \"restart_step\": " << r.restart_step << ",\n";   // the checkpoint's step a restart continued from; 0: fresh
   o << "  \"dt_s\": " << num(r.dt) << ",\n  \"simulated_time_s\": " << num(r.simulated_time) << ",\n";
   o << "  \"warmup_s\": " << num(r.warmup) << ",\n  \"measured_time_s\": " << num(r.measured_time)
     << ",\n  \"statistics_samples\": " << r.samples << ",\n";

@@ -54,7 +54,8 @@ if(Python3_FOUND)
                    ${CMAKE_CURRENT_SOURCE_DIR}/scenes/terminal_core.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-terminal)
   add_test(NAME cli.restart COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-restart -DPYTHON=${Python3_EXECUTABLE}
-           -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf.py -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.cmake)
+           -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf.py -DREADME=${PROJECT_SOURCE_DIR}/README.md
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.cmake)
 else()
   message(WARNING "spoutflow: no python3: the plot and XDMF/restart CLI tests are not registered")
 endif()

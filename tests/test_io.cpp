@@ -252,11 +252,17 @@ TEST_CASE("A checkpoint is refused for another scene, version or format, naming 
     });
     CHECK(m.find("state/step has 1 values, this run has 2") != std::string::npos);
   }
-  SECTION("another scene") {
+  SECTION("another scene: bad input (SceneError, exit code 2), not a failed read, naming what may change") {
     Scene other = s;
     other.count = 2000;
-    const std::string m = message_of([&] { CheckpointReader r(path, scene_state_text(other), "1.2.3"); });
+    std::string m;
+    try {
+      CheckpointReader r(path, scene_state_text(other), "1.2.3");
+    } catch (const SceneError& e) {
+      m = e.what();
+    }
     CHECK(m.find("from another scene: particles.count = 2000 here, 100000 in the checkpoint") != std::string::npos);
+    CHECK(m.find("a restart may change only " + restart_changeable_keys()) != std::string::npos);
   }
   SECTION("only duration, steps, the sort interval and output may change") {
     Scene longer = s;
