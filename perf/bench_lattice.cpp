@@ -5,8 +5,12 @@
 //   spoutflow_bench_lattice [--sizes 64,128,192,256] [--precision float|double|both] [--reps R]
 //                           [--updates U (cell updates per measurement)] [--smagorinsky C (0.1; 0: TRT alone)]
 //                           [--no-stream] [--kokkos-...]
-// --no-stream skips the bandwidth measurement (no roofline columns): for perf/instructions.sh,
-// where valgrind would spend minutes on the STREAM arrays.
+// --no-stream skips the bandwidth measurement (the roofline columns say "-"): for
+// perf/instructions.sh, where valgrind would spend minutes on the STREAM arrays. The command
+// line is the CLI's (CLI11): --help lists every option with its default, a value out of its
+// range is refused with exit code 2 and a message before anything runs.
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -51,53 +55,58 @@ void bench(int n, int reps, double updates, double bandwidth, double smagorinsky
   std::sort(mlups.begin(), mlups.end());
   const double med = mlups[mlups.size() / 2];
   const double bytes = LatticeSolver<Real>::bytes_per_update(false);
-  const double roof = bandwidth > 0 ? bandwidth / bytes / 1e6 : 0.0;
-  std::printf("| %4d^3 | %9s | %10lld | %6.1f | %5lld | %9.0f | %8.1f | %9.1f | %8.0f %% |\n", n,
+  // Without a measured bandwidth (--no-stream) there is no roofline: "-", not 0.
+  char roof_text[32] = "-", share_text[32] = "-";
+  if (bandwidth > 0) {
+    const double roof = bandwidth / bytes / 1e6;
+    std::snprintf(roof_text, sizeof roof_text, "%.1f", roof);
+    std::snprintf(share_text, sizeof share_text, "%.0f %%", 100.0 * med / roof);
+  }
+  std::printf("| %4d^3 | %9s | %10lld | %6.1f | %5lld | %9.0f | %8.1f | %9s | %10s |\n", n,
               sizeof(Real) == 4 ? "float" : "double", (long long)geom.n_fluid,
-              100.0 * double(geom.n_fluid - geom.n_boundary) / double(geom.n_fluid), steps, bytes, med, roof,
-              roof > 0 ? 100.0 * med / roof : 0.0);
+              100.0 * double(geom.n_fluid - geom.n_boundary) / double(geom.n_fluid), steps, bytes, med, roof_text,
+              share_text);
   std::fflush(stdout);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::vector<int> sizes = {64, 128, 192, 256};
   std::string prec = "both";
   int reps = 3;
   double updates = 2e8;
-  bool stream = true;
+  bool no_stream = false;
   double smag = 0.1;
+  CLI::App app{"spoutflow_bench_lattice: MLUPS of the D3Q19 stream-collide (TRT + Smagorinsky) on closed cubes, "
+               "against the STREAM-triad bandwidth roofline (table to stdout).\n"
+               "Kokkos options (--kokkos-...) pass through to Kokkos. Exit codes: 0 done, 2 bad input, 4 failure."};
+  app.option_defaults()->always_capture_default();
+  app.allow_extras();
+  app.add_option("--sizes", sizes, "cube edges in cells, comma-separated")->delimiter(',')->check(CLI::Range(4, 1024));
+  app.add_option("--precision", prec, "float, double or both")->check(CLI::IsMember({"float", "double", "both"}));
+  app.add_option("--reps", reps, "measurements per cube and precision, median printed")->check(CLI::Range(1, 1000));
+  app.add_option("--updates", updates, "cell updates per measurement (steps = updates / fluid cells, at least 2)")
+      ->check(CLI::Range(1.0, 1e13));
+  app.add_option("--smagorinsky", smag, "Smagorinsky constant C_s (0: TRT alone)")->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--no-stream", no_stream, "skip the STREAM-triad bandwidth measurement: no roofline columns");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   std::vector<std::string> kokkos_args;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) {
-      sizes.clear();
-      std::stringstream ss(argv[++i]);
-      std::string t;
-      while (std::getline(ss, t, ',')) sizes.push_back(std::atoi(t.c_str()));
-    } else if (!std::strcmp(argv[i], "--precision") && i + 1 < argc) {
-      prec = argv[++i];
-    } else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) {
-      reps = std::max(1, std::atoi(argv[++i]));
-    } else if (!std::strcmp(argv[i], "--updates") && i + 1 < argc) {
-      updates = std::atof(argv[++i]);
-    } else if (!std::strcmp(argv[i], "--smagorinsky") && i + 1 < argc) {
-      smag = std::atof(argv[++i]);
-    } else if (!std::strcmp(argv[i], "--no-stream")) {
-      stream = false;
-    } else if (std::strncmp(argv[i], "--kokkos", 8) == 0) {
-      kokkos_args.push_back(argv[i]);
-    } else {
-      std::fprintf(stderr, "usage: spoutflow_bench_lattice [--sizes 64,128,...] [--precision float|double|both] "
-                           "[--reps R] [--updates U] [--smagorinsky C] [--no-stream] [--kokkos-...]\n");
+  for (const auto& extra : app.remaining()) {
+    if (extra.rfind("--kokkos", 0) != 0) {
+      std::fprintf(stderr, "spoutflow_bench_lattice: unknown argument '%s' (see --help)\n", extra.c_str());
       return 2;
     }
+    kokkos_args.push_back(extra);
   }
   spoutflow::KokkosSession kokkos(0, kokkos_args);
-  const double bw = stream ? spoutflow::stream_triad_bandwidth() : 0.0;
+  const double bw = no_stream ? 0.0 : spoutflow::stream_triad_bandwidth();
   std::printf("# spoutflow lattice benchmark: D3Q19 TRT + Smagorinsky (C_s %g), closed cubes, backend %s x %d, median of %d\n",
               smag, Kokkos::DefaultExecutionSpace::name(), spoutflow::compat::concurrency(), reps);
-  std::printf("# STREAM triad bandwidth: %.1f GB/s (median of 10, 3 x 256 MiB arrays)\n", bw / 1e9);
+  if (no_stream) std::printf("# STREAM triad bandwidth: not measured (--no-stream), so no roofline\n");
+  else std::printf("# STREAM triad bandwidth: %.1f GB/s (median of 10, 3 x 256 MiB arrays)\n", bw / 1e9);
   std::printf("| %6s | %9s | %10s | %6s | %5s | %9s | %8s | %9s | %10s |\n", "cube", "precision", "fluid cells",
               "bulk %", "steps", "B/update", "MLUPS", "roofline", "of roofline");
   std::printf("|-------:|----------:|-----------:|-------:|------:|----------:|---------:|----------:|-----------:|\n");
@@ -106,4 +115,16 @@ int main(int argc, char** argv) {
     if (prec == "double" || prec == "both") bench<double>(n, reps, updates, bw, smag);
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // A lattice too large for memory (Kokkos throws on a failed allocation) ends with its message, not an abort.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "spoutflow_bench_lattice: %s\n", e.what());
+    return 4;
+  }
 }

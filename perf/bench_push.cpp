@@ -9,6 +9,11 @@
 //            sorting by gas cell off and every K steps, at 24 and 48 lattice cells across.
 //   spoutflow_bench_push [SCENE] [--max-n N] [--steps S] [--reps R] [--models-n N] [--models-time T]
 //                        [--tables scaling,models,stats,sort] [--sort-n N] [--lattice-scene FILE]
+// The command line is the CLI's (CLI11): --help lists every option with its default, a value
+// out of its range is refused with exit code 2 and a message before anything runs, and so is a
+// scene that cannot be read (the defaults are relative to the repository root).
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +26,7 @@
 #include "kokkos_session.hpp"
 #include "stream_triad.hpp"
 #include "scene.hpp"
+#include "scene_setup.hpp"
 #include "simulation.hpp"
 
 namespace {
@@ -30,9 +36,8 @@ namespace {
 // gather cost does not depend on how converged the field is, and a sorted run follows exactly
 // the same trajectories as an unsorted one (tests/test_particle_sort.cpp), so the runs of a
 // lattice do the same work and differ only in memory order. Configurations are interleaved.
-void sort_table(const std::string& scene_path, long long n, int reps) {
+void sort_table(const std::string& scene_path, const spoutflow::Scene& base, long long n, int reps) {
   namespace fs = std::filesystem;
-  const spoutflow::Scene base = spoutflow::load_scene(scene_path);
   std::printf("\n# particle sorting by gas cell (run.sort_interval): %s, %lld particles, 0.05 s warm-up then 0.05 s "
               "timed, median of %d\n",
               scene_path.c_str(), n, reps);
@@ -101,9 +106,22 @@ void sort_table(const std::string& scene_path, long long n, int reps) {
               "of the sorts; the sampler is the gas copy the particles gather from)\n");
 }
 
-}  // namespace
+// A scene of the benchmark, read before anything runs: a path that does not open (a default
+// one, run outside the repository root) is named with what to do, exit code 2.
+spoutflow::Scene load(const std::string& path, const char* what) {
+  try {
+    return spoutflow::load_scene(path);
+  } catch (const spoutflow::SceneError& e) {
+    const bool missing = !std::filesystem::exists(path);
+    throw spoutflow::SceneError(std::string(e.what()) +
+                                (missing ? std::string("\n  (") + what + " " + path + " is relative to the working folder " +
+                                               std::filesystem::current_path().string() +
+                                               ": run from the repository root, or give its path)"
+                                         : ""));
+  }
+}
 
-int main(int argc, char** argv) {
+int bench(int argc, char** argv) {
   std::string scene_path = "scenes/wurster_analytic.toml";   // the push alone: no lattice spin-up per run
   long long max_n = 10000000;
   int reps = 3;
@@ -112,45 +130,57 @@ int main(int argc, char** argv) {
   long long scaling_steps = 20;
   long long sort_n = 1000000;
   std::string lattice_scene = "scenes/wurster.toml";
-  std::string tables = "scaling,models,stats,sort";
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--max-n") && i + 1 < argc) max_n = std::atoll(argv[++i]);
-    else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--models-n") && i + 1 < argc) models_n = std::atoll(argv[++i]);
-    else if (!std::strcmp(argv[i], "--models-time") && i + 1 < argc) models_time = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) scaling_steps = std::max(1LL, std::atoll(argv[++i]));
-    else if (!std::strcmp(argv[i], "--tables") && i + 1 < argc) tables = argv[++i];
-    else if (!std::strcmp(argv[i], "--sort-n") && i + 1 < argc) sort_n = std::atoll(argv[++i]);
-    else if (!std::strcmp(argv[i], "--lattice-scene") && i + 1 < argc) lattice_scene = argv[++i];
-    else if (argv[i][0] != '-') scene_path = argv[i];
-    else if (std::strncmp(argv[i], "--kokkos", 8) != 0) {
-      std::fprintf(stderr, "usage: spoutflow_bench_push [SCENE] [--max-n N] [--steps S] [--reps R] [--models-n N] "
-                           "[--models-time T] [--tables scaling,models,stats,sort] [--sort-n N] [--lattice-scene FILE] "
-                           "[--kokkos-...]\n");
-      return 2;
-    }
-  }
-  auto want = [&tables](const char* t) { return ("," + tables + ",").find("," + std::string(t) + ",") != std::string::npos; };
-  {
-    std::stringstream ss(tables);
-    for (std::string t; std::getline(ss, t, ',');)
-      if (t != "scaling" && t != "models" && t != "stats" && t != "sort") {
-        std::fprintf(stderr, "spoutflow_bench_push: --tables: unknown table \"%s\" (scaling, models, stats, sort)\n", t.c_str());
-        return 2;
-      }
+  std::vector<std::string> tables = {"scaling", "models", "stats", "sort"};
+  const long long first_n = 10000;   // the scaling table's first size: 10^4, 10^5, ... up to --max-n
+  CLI::App app{"spoutflow_bench_push: particle-steps/s of the full push of a scene (tables to stdout: scaling with N "
+               "against the STREAM-triad roofline, wall-impact models, statistics, particle sorting).\n"
+               "Kokkos options (--kokkos-...) pass through to Kokkos. Exit codes: 0 done, 2 bad input, 4 failure, "
+               "5 not enough memory."};
+  app.option_defaults()->always_capture_default();
+  app.allow_extras();
+  app.add_option("scene", scene_path, "scene of the scaling, models and stats tables (relative to the working folder)");
+  app.add_option("--max-n", max_n, "largest particle count of the scaling table (10^4, 10^5, ... up to it)")
+      ->check(CLI::Range(first_n, 4294967295LL));
+  app.add_option("--steps", scaling_steps, "time steps per run of the scaling table")->check(CLI::Range(1LL, 1000000LL));
+  app.add_option("--reps", reps,
+                 "runs per configuration, median printed (the scaling table runs more, until ~2e7 particle-steps, at "
+                 "most 200: its reps column)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--models-n", models_n, "particles of the models and stats tables")->check(CLI::Range(1LL, 4294967295LL));
+  app.add_option("--models-time", models_time, "s simulated per run of the models and stats tables")
+      ->check(CLI::Range(1e-6, 1e3));
+  app.add_option("--tables", tables, "tables to run, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"scaling", "models", "stats", "sort"}));
+  app.add_option("--sort-n", sort_n, "particles of the sort table")->check(CLI::Range(1LL, 2147483646LL));
+  app.add_option("--lattice-scene", lattice_scene, "scene of the sort table (a lattice gas; relative to the working folder)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
   }
   std::vector<std::string> kokkos_args;
-  for (int i = 1; i < argc; ++i)
-    if (std::strncmp(argv[i], "--kokkos", 8) == 0) kokkos_args.push_back(argv[i]);
+  for (const auto& extra : app.remaining()) {
+    if (extra.rfind("--kokkos", 0) != 0) {
+      std::fprintf(stderr, "spoutflow_bench_push: unknown argument '%s' (see --help)\n", extra.c_str());
+      return 2;
+    }
+    kokkos_args.push_back(extra);
+  }
+  auto want = [&tables](const char* t) { return std::find(tables.begin(), tables.end(), t) != tables.end(); };
+  // Both scenes before the first run: a missing one must not end the benchmark an hour in.
+  const spoutflow::Scene base = load(scene_path, "the scene");
+  const spoutflow::Scene lattice_base = want("sort") ? load(lattice_scene, "--lattice-scene") : spoutflow::Scene();
   {
     spoutflow::KokkosSession kokkos(0, kokkos_args);
-    spoutflow::Scene base = spoutflow::load_scene(scene_path);
-    std::printf("# spoutflow push benchmark: %s, backend %s x %d, dt = %g s, median of %d\n", scene_path.c_str(),
-                Kokkos::DefaultExecutionSpace::name(), spoutflow::compat::concurrency(), base.dt, reps);
+    // No repetition count here: each table's header says what its medians are of.
+    std::printf("# spoutflow push benchmark: %s, backend %s x %d, dt = %g s\n", scene_path.c_str(),
+                Kokkos::DefaultExecutionSpace::name(), spoutflow::compat::concurrency(), base.dt);
     if (want("scaling")) {
     std::printf("# scaling: particles start at rest in the annulus bed (the scene's injection, not timed); the same %lld steps\n"
-                "# of the falling bed for every N, repeated until ~2e7 particle-steps (median); statistics sampling included\n",
-                scaling_steps);
+                "# of the falling bed for every N, median of the reps column (--reps %d, or more, at most 200, until\n"
+                "# ~2e7 particle-steps); statistics sampling included\n",
+                scaling_steps, reps);
     // Roofline: the bytes one particle-step must move to and from memory, counted from the
     // layout (particle_store.hpp, run_statistics.hpp): read x, y, z, vx, vy, vz, d (7 reals),
     // status (1 B), the clearance bound (4 B) and the two tracking steps (8 B); write back the
@@ -161,14 +191,15 @@ int main(int argc, char** argv) {
     std::printf("| %10s | %9s | %6s | %4s | %16s | %12s | %12s | %10s | %10s | %14s | %9s |\n", "particles", "precision",
                 "steps", "reps", "particle-steps/s", "ns/p-step", "B/particle", "MiB", "B/p-step", "roofline p-s/s", "fraction");
     std::printf("|-----------:|----------:|-------:|-----:|-----------------:|-------------:|-------------:|-----------:|-----------:|---------------:|----------:|\n");
-    for (long long n = 10000; n <= max_n; n *= 10) {
+    for (long long n = first_n; n <= max_n; n *= 10) {
       for (const auto prec : {spoutflow::Precision::float32, spoutflow::Precision::float64}) {
         spoutflow::Scene s = base;
         s.count = n;
         s.precision = prec;
         s.steps = scaling_steps;
         s.warmup = 0.0;
-        const int nrep = int(std::min<long long>(200, std::max<long long>(reps, 20000000LL / (n * scaling_steps))));
+        // at least --reps, more (up to 200) until ~2e7 particle-steps: the reps column
+        const int nrep = int(std::max<long long>(reps, std::min<long long>(200, 20000000LL / (n * scaling_steps))));
         spoutflow::RunOptions o;
         o.quiet = true;
         std::vector<double> rates;
@@ -267,7 +298,26 @@ int main(int argc, char** argv) {
     std::printf("(stats share: wall-clock share of all statistics kernels, the existing per-zone sampling included)\n");
     }
 
-    if (want("sort")) sort_table(lattice_scene, sort_n, reps);
+    if (want("sort")) sort_table(lattice_scene, lattice_base, sort_n, reps);
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Exit codes as the CLI's: 2 bad input (options, scenes), 5 not enough memory, 4 anything else.
+  // A scene a run refuses (SceneError) propagates out of the Kokkos session, which finalizes on the way.
+  try {
+    return bench(argc, argv);
+  } catch (const spoutflow::ResourceError& e) {
+    std::fprintf(stderr, "spoutflow_bench_push: %s\n", e.what());
+    return 5;
+  } catch (const spoutflow::SceneError& e) {
+    std::fprintf(stderr, "spoutflow_bench_push: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "spoutflow_bench_push: %s\n", e.what());
+    return 4;
+  }
 }
