@@ -48,6 +48,16 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py ${PROJECT_SOURCE_DIR}/tools/plot_run.py
                    ${CMAKE_CURRENT_BINARY_DIR}/cli-small/t2 ${CMAKE_CURRENT_BINARY_DIR}/plot-small)
   set_tests_properties(plot.small_run PROPERTIES FIXTURES_REQUIRED small_run_output SKIP_RETURN_CODE 77)
+  # tools/plot_run.py as a user types it, with a python3 without the modules first on PATH (the
+  # script falls back on /usr/bin/python3: registered where that is the interpreter found here)
+  if(Python3_EXECUTABLE STREQUAL "/usr/bin/python3")
+  add_test(NAME plot.path_python
+           COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/plot_run.py -DRUN_OUT=${CMAKE_CURRENT_BINARY_DIR}/cli-small/t2
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/plot-path -DSYSTEM_PYTHON=${Python3_EXECUTABLE}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_path_python.cmake)
+  set_tests_properties(plot.path_python PROPERTIES FIXTURES_REQUIRED small_run_output
+                       SKIP_REGULAR_EXPRESSION "plot_path_python: skipped")
+  endif()
   # the terminal velocity of one core in still air through the CLI, against Schiller-Naumann solved in the script
   add_test(NAME cli.terminal_velocity
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_terminal_velocity.py ${_cli}

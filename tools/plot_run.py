@@ -16,7 +16,9 @@ Writes into PLOTDIR (default OUTDIR/plots):
                            coloured by speed; skipped with a note when there is none
 
 Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib), and h5py
-(python3-h5py) for the snapshot view only. Runs headless (Agg backend).
+(python3-h5py) for the snapshot view only. Runs headless (Agg backend). When the python3 that
+runs it lacks them (a pyenv or virtualenv python3 ahead of Debian's on PATH) and the system's
+/usr/bin/python3 (or $SPOUTFLOW_PLOT_PYTHON) has them, it runs itself again with that one.
 Exit codes: 0 done, 2 not a spoutflow output folder or bad arguments, 3 missing Python packages.
 """
 import argparse
@@ -31,6 +33,69 @@ import sys
 def fail(msg, code=2):
     print(f"plot_run.py: {msg}", file=sys.stderr)
     sys.exit(code)
+
+
+NEEDED = ("numpy", "matplotlib")   # without them nothing is plotted
+WANTED = NEEDED + ("h5py",)         # h5py: the snapshot side view only
+# The interpreter to run again with when this one lacks the modules: Debian's, where
+# tools/bootstrap.sh installs python3-numpy, -matplotlib and -h5py (a pyenv or virtualenv
+# python3 earlier on PATH does not see those).
+SYSTEM_PYTHON = os.environ.get("SPOUTFLOW_PLOT_PYTHON", "/usr/bin/python3")
+REEXEC_MARK = "SPOUTFLOW_PLOT_REEXEC"   # set for the second run, so that it never loops
+
+
+def missing_modules(names):
+    """The modules of `names` this interpreter cannot import (found, not imported: cheap)."""
+    import importlib.util
+
+    return [m for m in names if importlib.util.find_spec(m) is None]
+
+
+def missing_in(python, names):
+    """The modules of `names` that interpreter `python` lacks, or None when it does not run."""
+    import subprocess
+
+    probe = "import importlib.util, sys; print(' '.join(m for m in sys.argv[1:] if importlib.util.find_spec(m) is None))"
+    try:
+        r = subprocess.run([python, "-c", probe, *names], capture_output=True, text=True, timeout=60)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return r.stdout.split() if r.returncode == 0 else None
+
+
+def ensure_modules():
+    """Runs the script again with SYSTEM_PYTHON when this interpreter lacks a module that one has;
+    exits 3, naming each interpreter and what it lacks, when neither can plot."""
+    here = missing_modules(WANTED)
+    if not here:
+        return
+    lacking = [m for m in here if m in NEEDED]
+    if os.environ.get(REEXEC_MARK):   # this is the second run: the probe said it had them
+        fail(f"needs {', '.join(NEEDED)}: {os.environ[REEXEC_MARK]} has none of {', '.join(lacking)}, and {sys.executable} "
+             f"found them when asked but cannot import them now (PYTHONPATH?)", code=3)
+    there = missing_in(SYSTEM_PYTHON, WANTED)
+    # Run again where that gains something: all the needed modules, and what this one lacks.
+    if there is not None and not any(m in there for m in NEEDED) and (lacking or not there):
+        print(f"plot_run.py: note: {sys.executable} has no {', '.join(here)}; running with {SYSTEM_PYTHON}, which has "
+              f"{'them' if not there else ', '.join(NEEDED)}", file=sys.stderr)
+        sys.stderr.flush()
+        os.environ[REEXEC_MARK] = sys.executable
+        os.execv(SYSTEM_PYTHON, [SYSTEM_PYTHON, os.path.abspath(__file__), *sys.argv[1:]])
+    if not lacking:
+        return   # h5py alone: the side view is skipped with a note
+    pip = f"{sys.executable} -m pip install {' '.join(here)}"
+    if there is None:
+        fail(f"needs {', '.join(NEEDED)}: {sys.executable} has no {', '.join(lacking)}, and there is no {SYSTEM_PYTHON} "
+             f"to run it with; install them for this interpreter ({pip}), or run the script with a python3 that has "
+             f"them (SPOUTFLOW_PLOT_PYTHON=/path/to/python3 names one to try)", code=3)
+    # Debian's packages install into /usr/bin/python3 only: advise them for that one, and only
+    # those it lacks (the probe just said so).
+    debian = {"numpy": "python3-numpy", "matplotlib": "python3-matplotlib", "h5py": "python3-h5py"}
+    there_install = (f"apt-get install {' '.join(debian[m] for m in there)}" if SYSTEM_PYTHON == "/usr/bin/python3"
+                     else f"{SYSTEM_PYTHON} -m pip install {' '.join(there)}")
+    fail(f"needs {', '.join(NEEDED)}: {sys.executable} has no {', '.join(lacking)}, and {SYSTEM_PYTHON} has no "
+         f"{', '.join(there)} either; install them there ({there_install}) and run `{SYSTEM_PYTHON} {sys.argv[0]} ...`, "
+         f"or install them for this interpreter ({pip})", code=3)
 
 
 def read_csv(path):
@@ -65,6 +130,8 @@ def main(argv=None):
     ap.add_argument("--out", metavar="PLOTDIR", help="folder for the PNGs (default: OUTDIR/plots)")
     ap.add_argument("--dpi", type=int, default=110, help="resolution of the PNGs (default: 110)")
     args = ap.parse_args(argv)
+    if argv is None:   # run as a program (not imported and called): make sure it can plot
+        ensure_modules()
 
     outdir = args.outdir
     summary_path = os.path.join(outdir, "summary.json")
@@ -87,9 +154,8 @@ def main(argv=None):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         from matplotlib.colors import LogNorm
-    except ImportError as e:
-        fail(f"needs numpy and matplotlib ({e}); on Debian: apt-get install python3-numpy python3-matplotlib "
-             f"python3-h5py (this is {sys.executable})", code=3)
+    except ImportError as e:   # found by ensure_modules but broken (another numpy's build, for one)
+        fail(f"needs numpy and matplotlib ({e}; this is {sys.executable})", code=3)
 
     plotdir = args.out or os.path.join(outdir, "plots")
     os.makedirs(plotdir, exist_ok=True)
