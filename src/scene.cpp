@@ -1,6 +1,7 @@
 // scene.cpp: the scene file format. This file owns the schema (every table and key: its type,
-// allowed range, unit, and the Scene field it fills), the TOML loader that applies it, and the
-// rules that tie keys together. parse_scene and validate_scene run the same checks, so a value
+// allowed range, unit, one line of meaning, and the Scene field it fills), the TOML loader that
+// applies it, the rules that tie keys together, and the schema as `spoutflow keys` documents it
+// (scene_key_docs: the same Keys, so the documentation cannot list a range the loader does not use). parse_scene and validate_scene run the same checks, so a value
 // set on the command line is judged exactly as the same value in a file would be.
 //
 // Every message reads "FILE:LINE:COL: KEY = VALUE: what is allowed". It has no LINE:COL when
@@ -290,8 +291,18 @@ struct Key {
   std::size_t max_items = 0;         // reals: 1 to max_items numbers
   std::optional<Value> unset;        // a stored value meaning "absent: derive it"; never valid in a file
   std::vector<std::string> also_sets;  // other keys of its table that storing it sets (a wall's model)
+  bool takes_bool = false;           // an "off"/"on" choice: TOML false/true stand for them too
+  std::string meaning;               // one line for `spoutflow keys` (docs/scene-keys.md is its output)
   std::function<void(Scene&, const Value&)> store;
   std::function<Value(const Scene&)> load;  // empty when nothing of it stays in the Scene to re-check
+  // What `spoutflow keys` shows as the default when load is empty ([walls.default]: the first wall's).
+  std::function<Value(const Scene&)> shown;
+
+  // The schema below reads key(...).means("..."): the meaning sits beside the range it explains.
+  Key means(std::string text) && {
+    meaning = std::move(text);
+    return std::move(*this);
+  }
 };
 
 struct Section {
@@ -390,11 +401,13 @@ Key reals(const char* name, std::size_t max_items, Limits each, const char* unit
   return k;
 }
 
-// A bool spelled as a choice of two words.
+// A bool spelled as a choice of two words; an "off"/"on" one takes TOML booleans too (a
+// roughness = "none"/"sommerfeld-huber" does not: true would not say which roughness).
 template <class Field>
 Key flag(const char* name, const char* off, const char* on, Field field) {
   Key k = make_key(Kind::choice, name, {}, "");
   k.choices = {off, on};
+  k.takes_bool = std::string_view(off) == "off" && std::string_view(on) == "on";
   k.store = [on = std::string(on), field](Scene& s, const Value& v) { field(s) = std::get<std::string>(v) == on; };
   k.load = [off, on, field](const Scene& s) { return Value(std::string(field(s) ? on : off)); };
   return k;
@@ -418,6 +431,7 @@ Key wall_key(int wall, Make make) {
   k.store = [stores](Scene& s, const Value& v) {
     for (const auto& store : stores) store(s, v);
   };
+  k.shown = std::move(k.load);   // every wall starts from the same WallSpec: the first one's is the default
   k.load = nullptr;
   return k;
 }
@@ -441,34 +455,51 @@ Section wall_section(int wall) {
 #define WALL_FIELD(member) [wall_of](auto& s) -> auto& { return wall_of(s).member; }
   const Limits coefficient = between(0.0, 1.0), modulus = between(1e6, 1e13), poisson = between(0.0, 0.5);
   const Limits roughness = between(0.0, 1e-2);
-  WALL_KEY(preset_key(wall_of));
+  WALL_KEY(preset_key(wall_of).means(
+      "preset of the normal and tangential laws and the roughness (docs/physics.md 2; README table)"));
   WALL_KEY(choice("normal",
                   {NormalLaw::fixed, NormalLaw::grant_tabakoff, NormalLaw::forder, NormalLaw::polynomial,
                    NormalLaw::thornton_ning, NormalLaw::power_law},
-                  WALL_FIELD(normal)));
+                  WALL_FIELD(normal))
+               .means("normal restitution law; set here it overrides the model's"));
   WALL_KEY(choice("tangential",
                   {TangentialLaw::fixed, TangentialLaw::grant_tabakoff, TangentialLaw::forder,
                    TangentialLaw::polynomial, TangentialLaw::friction},
-                  WALL_FIELD(tangential)));
-  WALL_KEY(flag("roughness", "none", "sommerfeld-huber", WALL_FIELD(rough)));
-  WALL_KEY(real("e_n", coefficient, "", WALL_FIELD(e_n)));
-  WALL_KEY(real("e_t", coefficient, "", WALL_FIELD(e_t)));
-  WALL_KEY(reals("en_coeffs", max_poly, {}, "", WALL_FIELD(en_coeffs)));
-  WALL_KEY(reals("et_coeffs", max_poly, {}, "", WALL_FIELD(et_coeffs)));
-  WALL_KEY(absent_means(-1.0, real("yield_velocity", above(0.0).upto(100.0), "m/s", WALL_FIELD(yield_velocity))));
-  WALL_KEY(real("youngs_modulus", modulus, "Pa", WALL_FIELD(youngs_modulus)));
-  WALL_KEY(real("poisson_ratio", poisson, "", WALL_FIELD(poisson_ratio)));
-  WALL_KEY(real("wall_youngs_modulus", modulus, "Pa", WALL_FIELD(wall_youngs_modulus)));
-  WALL_KEY(real("wall_poisson_ratio", poisson, "", WALL_FIELD(wall_poisson_ratio)));
-  WALL_KEY(real("yield_pressure", between(1e5, 1e11), "Pa", WALL_FIELD(yield_pressure)));
-  WALL_KEY(absent_means(-1.0, real("power_a", above(0.0).upto(10.0), "", WALL_FIELD(power_a))));
-  WALL_KEY(real("power_b", between(0.0, 2.0), "", WALL_FIELD(power_b)));
-  WALL_KEY(real("friction", between(0.0, 2.0), "", WALL_FIELD(friction)));
-  WALL_KEY(real("tangential_restitution", between(-1.0, 1.0), "", WALL_FIELD(tangential_restitution)));
-  WALL_KEY(real("roughness_angle", between(0.0, 45.0), "deg", WALL_FIELD(roughness_angle)));
-  WALL_KEY(real("roughness_ra", roughness, "m", WALL_FIELD(roughness_ra)));
-  WALL_KEY(real("roughness_rq", roughness, "m", WALL_FIELD(roughness_rq)));
-  WALL_KEY(real("roughness_rsm", roughness, "m", WALL_FIELD(roughness_rsm)));
+                  WALL_FIELD(tangential))
+               .means("tangential law; set here it overrides the model's"));
+  WALL_KEY(flag("roughness", "none", "sommerfeld-huber", WALL_FIELD(rough))
+               .means("virtual-wall roughness: a random wall tilt per impact on top of the laws (docs/physics.md 2.5)"));
+  WALL_KEY(real("e_n", coefficient, "", WALL_FIELD(e_n))
+               .means("normal restitution coefficient of the fixed law (and power_a when that is unset)"));
+  WALL_KEY(real("e_t", coefficient, "", WALL_FIELD(e_t)).means("tangential restitution coefficient of the fixed law"));
+  WALL_KEY(reals("en_coeffs", max_poly, {}, "", WALL_FIELD(en_coeffs))
+               .means("polynomial normal law: c0, c1, ... of e_n(theta) = sum c_k theta^k, theta in rad from the wall"));
+  WALL_KEY(reals("et_coeffs", max_poly, {}, "", WALL_FIELD(et_coeffs))
+               .means("polynomial tangential law: c0, c1, ... of e_t(theta), as en_coeffs"));
+  WALL_KEY(absent_means(-1.0, real("yield_velocity", above(0.0).upto(100.0), "m/s", WALL_FIELD(yield_velocity))
+                                  .means("Thornton-Ning: normal speed at which yield begins; unset: from the "
+                                         "moduli, Poisson ratios and yield_pressure")));
+  WALL_KEY(real("youngs_modulus", modulus, "Pa", WALL_FIELD(youngs_modulus)).means("particle Young's modulus (Thornton-Ning)"));
+  WALL_KEY(real("poisson_ratio", poisson, "", WALL_FIELD(poisson_ratio)).means("particle Poisson ratio (Thornton-Ning)"));
+  WALL_KEY(real("wall_youngs_modulus", modulus, "Pa", WALL_FIELD(wall_youngs_modulus)).means("wall Young's modulus (Thornton-Ning)"));
+  WALL_KEY(real("wall_poisson_ratio", poisson, "", WALL_FIELD(wall_poisson_ratio)).means("wall Poisson ratio (Thornton-Ning)"));
+  WALL_KEY(real("yield_pressure", between(1e5, 1e11), "Pa", WALL_FIELD(yield_pressure))
+               .means("particle yield (limiting contact) pressure (Thornton-Ning)"));
+  WALL_KEY(absent_means(-1.0, real("power_a", above(0.0).upto(10.0), "", WALL_FIELD(power_a))
+                                  .means("power law e_n = min(1, a v^-b), v in m/s: a; unset: e_n (so e_n(1 m/s) = e_n)")));
+  WALL_KEY(real("power_b", between(0.0, 2.0), "", WALL_FIELD(power_b)).means("power law: the exponent b (docs/physics.md 2.8)"));
+  WALL_KEY(real("friction", between(0.0, 2.0), "", WALL_FIELD(friction))
+               .means("Coulomb coefficient mu_w of the friction tangential law, and of sustained (sliding) contact "
+                      "on walls with that law"));
+  WALL_KEY(real("tangential_restitution", between(-1.0, 1.0), "", WALL_FIELD(tangential_restitution))
+               .means("Walton's beta0 of the friction law: tangential restitution of sticking impacts"));
+  WALL_KEY(real("roughness_angle", between(0.0, 45.0), "deg", WALL_FIELD(roughness_angle))
+               .means("rough wall: standard deviation of the wall tilt, used when roughness_ra = 0"));
+  WALL_KEY(real("roughness_ra", roughness, "m", WALL_FIELD(roughness_ra))
+               .means("rough wall: mean roughness Ra; > 0: the tilt follows Sommerfeld & Huber from ra, rq and rsm"));
+  WALL_KEY(real("roughness_rq", roughness, "m", WALL_FIELD(roughness_rq)).means("rough wall: rms roughness Rq"));
+  WALL_KEY(real("roughness_rsm", roughness, "m", WALL_FIELD(roughness_rsm))
+               .means("rough wall: mean spacing Rsm of the profile's elements"));
 #undef WALL_FIELD
 #undef WALL_KEY
   return {"walls." + std::string(wall < 0 ? "default" : wall_name(wall)), std::move(keys)};
@@ -479,73 +510,112 @@ const std::vector<Section>& schema() {
     std::vector<Section> out = {
         {"run",
          {
-             integer("seed", at_least(0), SCENE_FIELD(seed)),
-             real("dt", between(1e-9, 1.0), "s", SCENE_FIELD(dt)),
-             real("duration", above(0.0).upto(1e6), "s", SCENE_FIELD(duration)),
-             integer("steps", at_least(0), SCENE_FIELD(steps)),
-             choice("precision", {Precision::float32, Precision::float64}, SCENE_FIELD(precision)),
+             integer("seed", at_least(0), SCENE_FIELD(seed))
+                 .means("random seed: injection positions and rough-wall tilts (the same seed gives the same particles on any thread count)"),
+             real("dt", between(1e-9, 1.0), "s", SCENE_FIELD(dt)).means("particle time step"),
+             real("duration", above(0.0).upto(1e6), "s", SCENE_FIELD(duration))
+                 .means("simulated time: ceil(duration / dt) steps, unless steps > 0 (--time)"),
+             integer("steps", at_least(0), SCENE_FIELD(steps)).means("number of time steps; 0: from duration (--steps)"),
+             choice("precision", {Precision::float32, Precision::float64}, SCENE_FIELD(precision))
+                 .means("floating-point type of the particle (and lattice) arrays (--precision)"),
              choice("integrator", {IntegratorKind::exponential, IntegratorKind::exponential_midpoint, IntegratorKind::euler},
-                    SCENE_FIELD(integrator)),
-             real("warmup", at_least(0.0), "s", SCENE_FIELD(warmup)),
-             real("sample_interval", above(0.0), "s", SCENE_FIELD(sample_interval)),
-             integer("sort_interval", between(0.0, 1e9), SCENE_FIELD(sort_interval)),
-             real("rest_speed", above(0.0).upto(1.0), "m/s", SCENE_FIELD(rest_speed)),
+                    SCENE_FIELD(integrator))
+                 .means("particle integrator over a step (docs/physics.md 4.2 to 4.4)"),
+             real("warmup", at_least(0.0), "s", SCENE_FIELD(warmup))
+                 .means("simulated time before statistics are sampled; must be < the run's simulated time (--warmup)"),
+             real("sample_interval", above(0.0), "s", SCENE_FIELD(sample_interval))
+                 .means("time between statistics samples; must be >= dt"),
+             integer("sort_interval", between(0.0, 1e9), SCENE_FIELD(sort_interval))
+                 .means("steps between sorts of the particles by gas-lattice cell (cache locality, no change in results); 0: never"),
+             real("rest_speed", above(0.0).upto(1.0), "m/s", SCENE_FIELD(rest_speed))
+                 .means("a wall contact slower than this against a force into the wall rests or slides instead of bouncing"),
          }},
         {"gas",
          {
-             choice("model", {GasKind::analytic, GasKind::lattice, GasKind::quiescent}, SCENE_FIELD(gas)),
-             real("density", above(0.0).upto(1e3), "kg/m^3", SCENE_FIELD(gas_density)),
-             real("viscosity", above(0.0).upto(1.0), "Pa s", SCENE_FIELD(gas_viscosity)),
-             real("spout_velocity", between(0.0, 200.0), "m/s", SCENE_FIELD(spout_velocity)),
-             real("annulus_velocity", between(-50.0, 50.0), "m/s", SCENE_FIELD(annulus_velocity)),
-             real("nozzle_velocity", between(0.0, 500.0), "m/s", SCENE_FIELD(nozzle_velocity)),
-             absent_means(-1.0, real("gap_inflow", at_least(0.0), "m/s", SCENE_FIELD(gap_inflow))),
-             absent_means(-1.0, real("fountain_decay", above(0.0), "m", SCENE_FIELD(fountain_decay))),
+             choice("model", {GasKind::analytic, GasKind::lattice, GasKind::quiescent}, SCENE_FIELD(gas))
+                 .means("gas field: analytic plug flows, the lattice Boltzmann solution ([lattice]), or quiescent (still gas)"),
+             real("density", above(0.0).upto(1e3), "kg/m^3", SCENE_FIELD(gas_density)).means("gas density"),
+             real("viscosity", above(0.0).upto(1.0), "Pa s", SCENE_FIELD(gas_viscosity)).means("gas dynamic viscosity"),
+             real("spout_velocity", between(0.0, 200.0), "m/s", SCENE_FIELD(spout_velocity))
+                 .means("analytic gas: plug-flow velocity in the draft tube (the lattice computes its own)"),
+             real("annulus_velocity", between(-50.0, 50.0), "m/s", SCENE_FIELD(annulus_velocity))
+                 .means("fluidizing air: plug flow in the annulus (analytic), the distributor's inlet velocity (lattice)"),
+             real("nozzle_velocity", between(0.0, 500.0), "m/s", SCENE_FIELD(nozzle_velocity))
+                 .means("jet velocity through the spout nozzle in the distributor"),
+             absent_means(-1.0, real("gap_inflow", at_least(0.0), "m/s", SCENE_FIELD(gap_inflow))
+                                    .means("analytic gas: radial inflow at the tube's outer radius in the gap; unset: from continuity")),
+             absent_means(-1.0, real("fountain_decay", above(0.0), "m", SCENE_FIELD(fountain_decay))
+                                    .means("analytic gas: decay length of the jet above the tube; unset: one tube diameter")),
          }},
         {"lattice",
          {
-             integer("cells_across", between(4.0, 1024.0), SCENE_FIELD(lattice.cells_across)),
-             real("mach_limit", above(0.0).upto(0.3), "", SCENE_FIELD(lattice.mach_limit)),
-             real("smagorinsky", between(0.0, 0.5), "", SCENE_FIELD(lattice.smagorinsky)),
-             choice("bounce_back", {BounceBack::interpolated, BounceBack::simple}, SCENE_FIELD(lattice.bounce_back)),
+             integer("cells_across", between(4.0, double(max_cells_across)), SCENE_FIELD(lattice.cells_across))
+                 .means("lattice cells across the vessel diameter: dx = geometry.vessel_diameter / cells_across"),
+             real("mach_limit", above(0.0).upto(0.3), "", SCENE_FIELD(lattice.mach_limit))
+                 .means("largest inlet velocity in lattice units, u dt / dx; sets the lattice time step (a lattice "
+                        "velocity: the Mach number is this / c_s, 1.73 times it)"),
+             real("smagorinsky", between(0.0, 0.5), "", SCENE_FIELD(lattice.smagorinsky))
+                 .means("C_s of the Smagorinsky subgrid model; 0: none, which needs tau - 1/2 >= 0.005 (a very fine lattice)"),
+             choice("bounce_back", {BounceBack::interpolated, BounceBack::simple}, SCENE_FIELD(lattice.bounce_back))
+                 .means("lattice walls: interpolated bounce-back at the SDF's wall distance, or simple (halfway) (docs/physics.md 5.7)"),
              choice("interpolation", {GasInterpolation::trilinear, GasInterpolation::nearest},
-                    SCENE_FIELD(lattice.interpolation)),
-             choice("coupling", {Coupling::frozen, Coupling::transient, Coupling::two_way}, SCENE_FIELD(lattice.coupling)),
-             real("spinup_time", between(0.0, 100.0), "s", SCENE_FIELD(lattice.spinup_time)),
-             real("steady_tolerance", between(0.0, 1.0), "", SCENE_FIELD(lattice.steady_tolerance)),
-             real("average_time", between(0.0, 100.0), "s", SCENE_FIELD(lattice.average_time)),
-             absent_means(std::string(), text("field_file", SCENE_FIELD(lattice.field_file))),
+                    SCENE_FIELD(lattice.interpolation))
+                 .means("how a particle reads the gas velocity from the lattice"),
+             choice("coupling", {Coupling::frozen, Coupling::transient, Coupling::two_way}, SCENE_FIELD(lattice.coupling))
+                 .means("frozen: the time-averaged spun-up field; transient: the gas advances with the particles; "
+                        "two-way: and feels their drag (docs/physics.md 5.10)"),
+             real("spinup_time", between(0.0, 100.0), "s", SCENE_FIELD(lattice.spinup_time))
+                 .means("gas time solved before the particles move"),
+             real("steady_tolerance", between(0.0, 1.0), "", SCENE_FIELD(lattice.steady_tolerance))
+                 .means("the spin-up stops early when max|du| / max|u| over a check falls below this"),
+             real("average_time", between(0.0, 100.0), "s", SCENE_FIELD(lattice.average_time))
+                 .means("frozen coupling: time over which the field is averaged after the spin-up"),
+             absent_means(std::string(), text("field_file", SCENE_FIELD(lattice.field_file)))
+                 .means("a saved gas field (an earlier run's gas_field.h5) used instead of the spin-up, frozen only; unset: solve"),
          }},
         {"geometry",
          {
-             choice("sdf", {SdfKind::analytic, SdfKind::baked}, SCENE_FIELD(sdf)),
-             real("sdf_cell", between(1e-5, 0.1), "m", SCENE_FIELD(sdf_cell)),
-             real("vessel_diameter", above(0.0), "m", SCENE_FIELD(geometry.vessel_diameter)),
-             real("vessel_height", above(0.0), "m", SCENE_FIELD(geometry.vessel_height)),
-             real("cone_bottom_diameter", at_least(0.0), "m", SCENE_FIELD(geometry.cone_bottom_diameter)),
-             real("cone_height", at_least(0.0), "m", SCENE_FIELD(geometry.cone_height)),
-             real("tube_inner_diameter", above(0.0), "m", SCENE_FIELD(geometry.tube_inner_diameter)),
-             real("tube_wall_thickness", above(0.0), "m", SCENE_FIELD(geometry.tube_wall_thickness)),
-             real("tube_length", above(0.0), "m", SCENE_FIELD(geometry.tube_length)),
-             real("tube_gap", above(0.0), "m", SCENE_FIELD(geometry.tube_gap)),
-             real("nozzle_diameter", above(0.0), "m", SCENE_FIELD(geometry.nozzle_diameter)),
+             choice("sdf", {SdfKind::analytic, SdfKind::baked}, SCENE_FIELD(sdf))
+                 .means("the wall distance the push reads: analytic (exact) or baked onto a grid of sdf_cell (trilinear)"),
+             real("sdf_cell", between(1e-5, 0.1), "m", SCENE_FIELD(sdf_cell)).means("node spacing of the baked SDF"),
+             real("vessel_diameter", above(0.0), "m", SCENE_FIELD(geometry.vessel_diameter)).means("inner diameter of the vessel"),
+             real("vessel_height", above(0.0), "m", SCENE_FIELD(geometry.vessel_height))
+                 .means("height of the vessel, distributor (z = 0) to lid"),
+             real("cone_bottom_diameter", at_least(0.0), "m", SCENE_FIELD(geometry.cone_bottom_diameter))
+                 .means("diameter of a conical bottom at the distributor; 0 (with cone_height 0): no cone"),
+             real("cone_height", at_least(0.0), "m", SCENE_FIELD(geometry.cone_height))
+                 .means("height over which the cone widens to vessel_diameter"),
+             real("tube_inner_diameter", above(0.0), "m", SCENE_FIELD(geometry.tube_inner_diameter))
+                 .means("inner diameter of the draft tube"),
+             real("tube_wall_thickness", above(0.0), "m", SCENE_FIELD(geometry.tube_wall_thickness))
+                 .means("wall thickness of the draft tube"),
+             real("tube_length", above(0.0), "m", SCENE_FIELD(geometry.tube_length)).means("length of the draft tube"),
+             real("tube_gap", above(0.0), "m", SCENE_FIELD(geometry.tube_gap))
+                 .means("gap between the distributor and the tube's bottom rim"),
+             real("nozzle_diameter", above(0.0), "m", SCENE_FIELD(geometry.nozzle_diameter))
+                 .means("diameter of the spout nozzle in the distributor, on the axis"),
          }},
         {"particles",
          {
-             integer("count", between(1.0, 4294967295.0), SCENE_FIELD(count)),
-             real("diameter", between(1e-7, 0.05), "m", SCENE_FIELD(diameter)),
-             real("density", above(0.0).upto(3e4), "kg/m^3", SCENE_FIELD(density)),
-             choice("drag", {DragKind::schiller_naumann, DragKind::stokes, DragKind::none}, SCENE_FIELD(drag)),
-             real("gravity", between(0.0, 1000.0), "m/s^2", SCENE_FIELD(gravity)),
+             integer("count", between(1.0, 4294967295.0), SCENE_FIELD(count)).means("number of particles (--particles)"),
+             real("diameter", between(1e-7, 0.05), "m", SCENE_FIELD(diameter)).means("particle diameter"),
+             real("density", above(0.0).upto(3e4), "kg/m^3", SCENE_FIELD(density)).means("particle density"),
+             choice("drag", {DragKind::schiller_naumann, DragKind::stokes, DragKind::none}, SCENE_FIELD(drag))
+                 .means("drag law (docs/physics.md 3); the lattice gas and the baked SDF need schiller-naumann"),
+             real("gravity", between(0.0, 1000.0), "m/s^2", SCENE_FIELD(gravity))
+                 .means("gravitational acceleration along -z (buoyancy included)"),
          }},
         {"injection",
          {
-             choice("region", {RegionKind::annulus, RegionKind::tube, RegionKind::cylinder}, SCENE_FIELD(region)),
-             real("z_min", at_least(0.0), "m", SCENE_FIELD(region_z_min)),
-             real("z_max", at_least(0.0), "m", SCENE_FIELD(region_z_max)),
-             real("r_min", at_least(0.0), "m", SCENE_FIELD(region_r_min)),
-             real("r_max", at_least(0.0), "m", SCENE_FIELD(region_r_max)),
-             vec3("velocity", between(-1000.0, 1000.0), "m/s", SCENE_FIELD(initial_velocity)),
+             choice("region", {RegionKind::annulus, RegionKind::tube, RegionKind::cylinder}, SCENE_FIELD(region))
+                 .means("where the particles start: the annulus around the tube, inside the tube, or a cylinder r_min..r_max"),
+             real("z_min", at_least(0.0), "m", SCENE_FIELD(region_z_min))
+                 .means("bottom of the injection band; z_min = z_max = 0: the lower half of the tube length"),
+             real("z_max", at_least(0.0), "m", SCENE_FIELD(region_z_max)).means("top of the injection band"),
+             real("r_min", at_least(0.0), "m", SCENE_FIELD(region_r_min)).means("cylinder region: inner radius"),
+             real("r_max", at_least(0.0), "m", SCENE_FIELD(region_r_max)).means("cylinder region: outer radius (required)"),
+             vec3("velocity", between(-1000.0, 1000.0), "m/s", SCENE_FIELD(initial_velocity))
+                 .means("initial velocity of every particle [x, y, z]"),
          }},
     };
     out.push_back(wall_section(-1));
@@ -553,27 +623,43 @@ const std::vector<Section>& schema() {
     const Limits bins = between(1.0, 10000.0);
     out.push_back({"statistics",
                    {
-                       flag("tracking", "off", "on", SCENE_FIELD(statistics.tracking)),
-                       flag("profiles", "off", "on", SCENE_FIELD(statistics.profiles)),
-                       integer("height_bins", bins, SCENE_FIELD(statistics.height_bins)),
-                       integer("radius_bins", bins, SCENE_FIELD(statistics.radius_bins)),
-                       integer("radius_bands", between(1.0, 100.0), SCENE_FIELD(statistics.radius_bands)),
-                       integer("concentration_r_bins", bins, SCENE_FIELD(statistics.concentration_r_bins)),
-                       integer("concentration_z_bins", bins, SCENE_FIELD(statistics.concentration_z_bins)),
-                       integer("cycle_time_bins", bins, SCENE_FIELD(statistics.cycle_time_bins)),
-                       real("cycle_time_max", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.cycle_time_max)),
-                       integer("residence_time_bins", bins, SCENE_FIELD(statistics.residence_time_bins)),
-                       real("residence_time_max", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.residence_time_max)),
-                       real("series_interval", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.series_interval)),
-                       real("precision", above(0.0).upto(1.0), "", SCENE_FIELD(statistics.precision)),
+                       flag("tracking", "off", "on", SCENE_FIELD(statistics.tracking))
+                           .means("per-particle tracking every step: cycle and residence times, circulation rate, passes"),
+                       flag("profiles", "off", "on", SCENE_FIELD(statistics.profiles))
+                           .means("v_z profiles over height and radius and the r-z concentration map, every sample"),
+                       integer("height_bins", bins, SCENE_FIELD(statistics.height_bins))
+                           .means("v_z(z) bins over the tube length, tube and annulus"),
+                       integer("radius_bins", bins, SCENE_FIELD(statistics.radius_bins)).means("v_z(r) bins over the vessel radius"),
+                       integer("radius_bands", between(1.0, 100.0), SCENE_FIELD(statistics.radius_bands))
+                           .means("height bands over the tube length, one v_z(r) profile each"),
+                       integer("concentration_r_bins", bins, SCENE_FIELD(statistics.concentration_r_bins))
+                           .means("concentration map: bins over the vessel radius"),
+                       integer("concentration_z_bins", bins, SCENE_FIELD(statistics.concentration_z_bins))
+                           .means("concentration map: bins over the vessel height"),
+                       integer("cycle_time_bins", bins, SCENE_FIELD(statistics.cycle_time_bins))
+                           .means("cycle-time histogram: bins over [0, cycle_time_max), plus one open bin"),
+                       real("cycle_time_max", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.cycle_time_max))
+                           .means("upper edge of the cycle-time histogram's closed bins"),
+                       integer("residence_time_bins", bins, SCENE_FIELD(statistics.residence_time_bins))
+                           .means("residence-time histogram: bins over [0, residence_time_max), plus one open bin"),
+                       real("residence_time_max", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.residence_time_max))
+                           .means("upper edge of the residence-time histogram's closed bins"),
+                       real("series_interval", above(0.0).upto(1e6), "s", SCENE_FIELD(statistics.series_interval))
+                           .means("time per row of timeseries.csv, from t = 0; must be >= run.sample_interval"),
+                       real("precision", above(0.0).upto(1.0), "", SCENE_FIELD(statistics.precision))
+                           .means("relative 95 % half-width asked of the steady means; the summary warns above it"),
                    }});
     out.push_back({"output",
                    {
-                       text("dir", SCENE_FIELD(output_dir)),
-                       real("snapshot_interval", at_least(0.0), "s", SCENE_FIELD(snapshot_interval)),
-                       integer("snapshot_particles", between(0.0, 4294967295.0), SCENE_FIELD(snapshot_particles)),
-                       real("checkpoint_interval", at_least(0.0), "s", SCENE_FIELD(checkpoint_interval)),
-                       choice("checkpoint", {CheckpointWhen::end, CheckpointWhen::none}, SCENE_FIELD(checkpoint)),
+                       text("dir", SCENE_FIELD(output_dir)).means("output folder (--out)"),
+                       real("snapshot_interval", at_least(0.0), "s", SCENE_FIELD(snapshot_interval))
+                           .means("time between HDF5 particle snapshots; 0: none (--snapshots)"),
+                       integer("snapshot_particles", between(0.0, 4294967295.0), SCENE_FIELD(snapshot_particles))
+                           .means("particles per snapshot (the lowest ids); 0: all"),
+                       real("checkpoint_interval", at_least(0.0), "s", SCENE_FIELD(checkpoint_interval))
+                           .means("time between checkpoints during the run; 0: none on the way"),
+                       choice("checkpoint", {CheckpointWhen::end, CheckpointWhen::none}, SCENE_FIELD(checkpoint))
+                           .means("end: checkpoint.h5 at the end of the run (for --restart); none: no final checkpoint"),
                    }});
     return out;
   }();
@@ -663,11 +749,13 @@ const std::string* nearest(std::string_view word, const std::vector<std::string>
 
 std::string unit_suffix(const Key& k) { return k.unit.empty() ? "" : " (" + k.unit + ")"; }
 
-std::string one_of(const Key& k) {
-  std::string out = "must be one of ";
+std::string choice_list(const Key& k) {
+  std::string out;
   for (std::size_t i = 0; i < k.choices.size(); ++i) out += (i ? ", " : "") + in_quotes(k.choices[i]);
-  return out;
+  return out + (k.takes_bool ? " (or false, true)" : "");
 }
+
+std::string one_of(const Key& k) { return "must be one of " + choice_list(k); }
 
 std::string items(const Key& k) {
   return "must be an array of 1 to " + std::to_string(k.max_items) + " numbers" + unit_suffix(k);
@@ -702,6 +790,8 @@ std::optional<Value> read(const Key& k, const toml::node& n) {
       if (const auto* i = n.as_integer()) return Value(i->get());
       return std::nullopt;
     case Kind::choice:
+      if (const auto* b = n.as_boolean(); b && k.takes_bool) return Value(std::string(b->get() ? "on" : "off"));
+      [[fallthrough]];
     case Kind::text:
       if (const auto* s = n.as_string()) return Value(std::string(s->get()));
       return std::nullopt;
@@ -1286,6 +1376,37 @@ std::string scene_state_text(const Scene& s) {
       // statistics.precision only sets when the summary warns
       if (sec.name == "statistics" && k.name == "precision") continue;
       out += sec.name + "." + k.name + " = " + show(k.load(s), 17) + "\n";
+    }
+  }
+  return out;
+}
+
+std::vector<SceneKeyDoc> scene_key_docs() {
+  const Scene defaults;   // a scene file without the key leaves it so
+  std::vector<SceneKeyDoc> out;
+  for (const Section& sec : schema()) {
+    for (const Key& k : sec.keys) {
+      SceneKeyDoc d;
+      d.table = sec.name;
+      d.key = k.name;
+      d.unit = k.unit;
+      d.meaning = k.meaning;
+      const std::string each = describe(k.limits, k.kind == Kind::integer);
+      switch (k.kind) {
+        case Kind::real: d.type = "number"; d.range = each.empty() ? "any finite number" : each; break;
+        case Kind::integer: d.type = "integer"; d.range = each; break;
+        case Kind::choice: d.type = "choice"; d.range = choice_list(k); break;
+        case Kind::text: d.type = "string"; d.range = "non-empty"; break;
+        case Kind::vec3: d.type = "3 numbers"; d.range = "each " + each; break;
+        case Kind::reals:
+          d.type = "1 to " + std::to_string(k.max_items) + " numbers";
+          d.range = each.empty() ? "each finite" : "each " + each;
+          break;
+      }
+      const auto& read_default = k.load ? k.load : k.shown;
+      const Value v = read_default(defaults);
+      d.default_value = k.unset && v == *k.unset ? "unset" : show(v);
+      out.push_back(std::move(d));
     }
   }
   return out;

@@ -28,6 +28,9 @@ enum class BounceBack { interpolated, simple };
 enum class GasInterpolation { trilinear, nearest };
 enum class SdfKind { analytic, baked };
 
+// lattice.cells_across allows at most this many (the memory check refuses far fewer on most machines).
+constexpr std::int64_t max_cells_across = 1024;
+
 // [lattice]: the lattice Boltzmann gas (gas.model = "lattice"; docs/physics.md 5). Physical values; the
 // solver derives its time step from the Mach limit and refuses unstable setups.
 struct LatticeSpec {
@@ -161,6 +164,19 @@ void validate_scene(const Scene& s);
 // (it only sets when the summary warns) and [output]. A
 // checkpoint stores it to refuse a restart under another scene.
 std::string scene_state_text(const Scene& s);
+
+// One scene key as `spoutflow keys` documents it (src/scene_keys.cpp formats them): built from the
+// schema the loader checks files against, the default read from a default-constructed Scene.
+struct SceneKeyDoc {
+  std::string table;          // dotted TOML table: "run", "walls.vessel"
+  std::string key;
+  std::string type;           // "number", "integer", "choice", "string", "3 numbers", "1 to 6 numbers"
+  std::string unit;           // "" when dimensionless
+  std::string range;          // what is allowed, as the range messages say it
+  std::string default_value;  // what a scene without the key gets; "unset" where unset means "derived"
+  std::string meaning;        // one line
+};
+std::vector<SceneKeyDoc> scene_key_docs();
 
 const char* to_string(Precision);
 const char* to_string(IntegratorKind);
