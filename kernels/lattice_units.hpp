@@ -28,6 +28,9 @@ namespace spoutflow {
 // range and the remedy.
 struct LatticeSetupError : std::runtime_error {
   using std::runtime_error::runtime_error;
+  // > 0 for the refusal of a tau too near 1/2 without a subgrid model: the largest dx (m) that
+  // passes, so that a caller can say it in its own terms (the scene: cells across the vessel).
+  double refine_to_dx = 0.0;
 };
 // A field that went bad during a run; the message names the step and the offending quantity.
 struct LatticeFieldError : std::runtime_error {
@@ -112,14 +115,17 @@ inline LatticeUnits make_lattice_units(const LatticeUnitsInput& in) {
   u.grid_reynolds = u.u_lb_max / u.nu_lb;
   u.reynolds = in.ref_length > 0.0 ? in.u_max * in.ref_length / u.nu : 0.0;
   if (in.smagorinsky == 0.0 && u.tau - 0.5 < in.min_tau_margin) {
-    // dx at which tau - 1/2 reaches the margin, with dt from the same Mach limit:
-    // tau - 1/2 = 3 nu u_lb / (u_max dx)  =>  dx_max = 3 nu u_lb / (u_max margin)
-    const double dx_need = 3.0 * u.nu * u.u_lb_max / (in.u_max * in.min_tau_margin);
+    // tau - 1/2 = 3 nu_lb = 3 nu dt / dx^2, and dt = u_lb dx / u_max at the lattice velocity u_lb:
+    // tau - 1/2 = 3 nu u_lb / (u_max dx). It grows as dx shrinks, so a FINER lattice is the
+    // remedy: at this u_lb the margin holds for dx <= 3 nu u_lb / (u_max margin).
+    const double dx_max = 3.0 * u.nu * u.u_lb_max / (in.u_max * in.min_tau_margin);
     m << "tau = " << u.tau << " is within " << in.min_tau_margin << " of 1/2 without a subgrid model (tau - 1/2 = "
       << u.tau - 0.5 << ", allowed >= " << in.min_tau_margin << "; nu_lb = " << u.nu_lb << ", grid Re = "
-      << u.grid_reynolds << "): unstable. Set smagorinsky > 0 (e.g. 0.1), or coarsen the lattice to dx >= "
-      << dx_need << " m";
-    fail(m.str());
+      << u.grid_reynolds << "): unstable. Set smagorinsky > 0 (e.g. 0.1), or refine the lattice to dx <= " << dx_max
+      << " m (it is " << dx << " m; tau - 1/2 = 3 nu u_lb / (u_max dx) grows as dx shrinks)";
+    LatticeSetupError e("lattice setup: " + m.str());
+    e.refine_to_dx = dx_max;
+    throw e;
   }
   if (!(u.tau > 0.5)) {
     m << "tau = " << u.tau << ": must be > 1/2";

@@ -1,5 +1,6 @@
 // kokkos_session.hpp: the one Kokkos lifetime of a spoutflow process (Kokkos may be initialised only once),
-// with the thread count and the user's --kokkos-* flags passed through to Kokkos untouched.
+// with the thread count and the user's --kokkos-* flags passed through to Kokkos untouched; the
+// flags it does not know are reported back (ignored()).
 #pragma once
 #include <cstdlib>
 #include <string>
@@ -21,7 +22,12 @@ class KokkosSession {
     for (auto& a : args_) argv_.push_back(a.data());
     int argc = int(argv_.size());
     Kokkos::initialize(argc, argv_.data());
+    // Kokkos (3.4 as 4.x) takes the flags it knows out of argv and leaves the rest, which it
+    // ignores (3.4 without a word): kept for the caller to refuse.
+    for (int i = 1; i < argc; ++i) ignored_.push_back(argv_[std::size_t(i)]);
   }
+  // The passed-through flags this Kokkos did not take.
+  const std::vector<std::string>& ignored() const { return ignored_; }
   ~KokkosSession() { Kokkos::finalize(); }
   KokkosSession(const KokkosSession&) = delete;
   KokkosSession& operator=(const KokkosSession&) = delete;
@@ -29,6 +35,7 @@ class KokkosSession {
  private:
   std::vector<std::string> args_;
   std::vector<char*> argv_;
+  std::vector<std::string> ignored_;
 };
 
 }  // namespace spoutflow

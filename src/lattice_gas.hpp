@@ -120,6 +120,8 @@ SceneLattice<Real, Interp, Exec> make_scene_lattice(const Scene& s) {
   r.tau = L.setup.units.tau;
   r.nu_lb = L.setup.units.nu_lb;
   r.mach = L.setup.units.mach;
+  r.u_lb = L.setup.units.u_lb_max;
+  r.mach_limit = s.lattice.mach_limit;
   r.reynolds = L.setup.units.reynolds;
   r.substeps = L.setup.substeps;
   r.nozzle_flow_specified = geom.inflow.nozzle_specified;

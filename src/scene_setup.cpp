@@ -97,7 +97,7 @@ double check_injection_region(const Scene& s) {
   const SpoutBed<double> bed(s.geometry);
   const InjectionRegion R = injection_region(s);
   const double need = 0.5 * R.diameter * (1.0 + R.clearance);
-  constexpr int pilot = 4096;
+  constexpr int pilot = injection_pilot_points;
   int ok = 0;
   for (int i = 0; i < pilot; ++i) {
     const CounterRng rng(s.seed, std::uint64_t(i), 0, /*stream: pilot*/ 7);
@@ -196,9 +196,29 @@ SceneLatticeSetup scene_lattice_setup(const Scene& s) {
   try {
     out.units = make_lattice_units(in);
   } catch (const LatticeSetupError& e) {
-    throw SceneError(where + e.what());
+    std::string why = e.what();
+    if (e.refine_to_dx > 0.0) {
+      const double across = std::ceil(s.geometry.vessel_diameter / e.refine_to_dx);
+      why += ": lattice.cells_across >= " + fmt(across);
+      if (across > double(max_cells_across))
+        why += ", beyond the key's limit of " + std::to_string(max_cells_across) + ": set lattice.smagorinsky > 0";
+    }
+    throw SceneError(where + why);
   }
   out.box = LatticeBox::around(s.geometry, out.units.dx);
+  // The solver indexes cells in 32 bits (build_lattice_geometry refuses more): a limit of the
+  // input, not of this machine, so it is refused as bad input before the memory is judged.
+  auto cells_of = [&s](std::int64_t across) {
+    const LatticeBox b = LatticeBox::around(s.geometry, s.geometry.vessel_diameter / double(across));
+    return double(b.n[0]) * double(b.n[1]) * double(b.n[2]);
+  };
+  if (cells_of(L.cells_across) >= 2147483647.0) {
+    std::int64_t most = L.cells_across;
+    while (most > 4 && cells_of(most) >= 2147483647.0) --most;
+    throw SceneError(where + "the lattice (" + std::to_string(out.box.n[0]) + "x" + std::to_string(out.box.n[1]) + "x" +
+                     std::to_string(out.box.n[2]) + " cells) has more than 2^31 - 1 cells, which the solver cannot "
+                     "index: lattice.cells_across <= " + std::to_string(most) + " for this vessel");
+  }
   out.inlet.nozzle_radius = 0.5 * s.geometry.nozzle_diameter;
   out.inlet.nozzle_velocity = s.nozzle_velocity;
   out.inlet.fluidizing_velocity = s.annulus_velocity;
@@ -220,6 +240,14 @@ SceneLatticeSetup scene_lattice_setup(const Scene& s) {
 
 void check_lattice(const Scene& s) {
   if (s.gas == GasKind::lattice) scene_lattice_setup(s);
+}
+
+double check_runnable(const Scene& s) {
+  validate_scene(s);
+  const double free = check_injection_region(s);
+  check_memory(s);
+  check_lattice(s);   // an unstable or oversized lattice
+  return free;
 }
 
 }  // namespace spoutflow

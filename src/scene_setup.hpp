@@ -78,7 +78,9 @@ WallModelSet<Real> wall_model_set(const Scene& s) {
 }
 
 // Fraction of a pilot sample of the injection region with room for a particle (host-side,
-// same geometry and RNG as the kernel). Throws SceneError when it is zero.
+// same geometry and RNG as the kernel): the "free" fraction `spoutflow validate` prints.
+// Throws SceneError when it is zero.
+constexpr int injection_pilot_points = 4096;
 double check_injection_region(const Scene& s);
 
 // Bytes the particle arrays of a scene need (with the statistics' per-particle tracking arrays), and a ResourceError refusal when they exceed
@@ -90,5 +92,11 @@ void check_memory(const Scene& s);
 // For gas.model = "lattice": throws SceneError naming the [lattice] keys for an unstable setup,
 // ResourceError when the lattice does not fit in memory (scene_lattice_setup, lattice_gas.hpp).
 void check_lattice(const Scene& s);
+
+// Every check a run makes before it starts: the scene's rules (validate_scene), an injection
+// region with room, the particles' memory, the lattice's stability and memory. run_scene and
+// `spoutflow validate` both call it, so "valid" means that `run` would start. Returns the free
+// fraction of the injection region (check_injection_region).
+double check_runnable(const Scene& s);
 
 }  // namespace spoutflow

@@ -11,10 +11,7 @@ RunResult run_float(const Scene& s, const RunOptions& o);    // simulation_float
 RunResult run_double(const Scene& s, const RunOptions& o);   // simulation_double.cpp
 
 RunResult run_scene(const Scene& s, const RunOptions& opts) {
-  validate_scene(s);
-  check_injection_region(s);
-  check_memory(s);
-  check_lattice(s);   // an unstable or oversized lattice is refused before anything runs
+  check_runnable(s);   // what `spoutflow validate` checks: refused before anything runs
   if (opts.write_outputs) prepare_output_dir(s.output_dir);
   return s.precision == Precision::float32 ? run_float(s, opts) : run_double(s, opts);
 }

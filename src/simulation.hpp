@@ -97,6 +97,8 @@ struct GasReport {
   int nx = 0, ny = 0, nz = 0;
   std::int64_t fluid_cells = 0;
   double dx = 0, dt = 0, tau = 0, nu_lb = 0, mach = 0, reynolds = 0;
+  double u_lb = 0;                   // largest inlet velocity in lattice units: what lattice.mach_limit bounds
+  double mach_limit = 0;             // lattice.mach_limit
   int substeps = 0;
   std::int64_t spinup_steps = 0, average_steps = 0;
   bool converged = false;

@@ -137,6 +137,22 @@ std::string median_text(double v, int open, const char* format) {
   return buf;
 }
 
+std::string formatted(const char* format, double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+// Right-aligned in `width` columns (printf's %10s counts bytes, and the dash is 3 in UTF-8).
+std::string aligned_right(const std::string& text, std::size_t width) {
+  std::size_t cols = 0;
+  for (const char c : text) cols += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return std::string(cols < width ? width - cols : 0, ' ') + text;
+}
+
+// "—" (U+2014) for a value that does not exist, such as the mean velocity of an empty zone.
+std::string dash(std::size_t width) { return aligned_right("\u2014", width); }
+
 // Mean passes per particle from the passes-per-particle histogram.
 double mean_passes(const CirculationResult& c) {
   double n = 0, sum = 0;
@@ -209,7 +225,7 @@ std::string summary_json(const RunResult& r) {
     o << "  \"lattice\": {\"coupling\": " << quoted(g.coupling) << ", \"cells\": [" << g.nx << ", " << g.ny << ", " << g.nz
       << "], \"fluid_cells\": " << g.fluid_cells << ", \"dx_m\": " << num(g.dx) << ", \"dt_s\": " << num(g.dt)
       << ", \"substeps_per_particle_step\": " << g.substeps << ", \"tau\": " << num(g.tau) << ", \"nu_lattice\": "
-      << num(g.nu_lb) << ", \"mach\": " << num(g.mach) << ", \"nozzle_reynolds\": " << num(g.reynolds)
+      << num(g.nu_lb) << ", \"inlet_u_lattice\": " << num(g.u_lb) << ", \"mach\": " << num(g.mach) << ", \"nozzle_reynolds\": " << num(g.reynolds)
       << ", \"spinup_steps\": " << g.spinup_steps << ", \"average_steps\": " << g.average_steps
       << ", \"converged\": " << (g.converged ? "true" : "false") << ", \"residual\": " << num(g.residual)
       << ", \"spinup_wall_s\": " << num(g.spinup_seconds) << ", \"spinup_mlups\": " << num(g.mlups)
@@ -427,7 +443,7 @@ void print_cycle_survival(const CirculationResult& c, std::ostream& os) {
 }  // namespace
 
 void print_summary(const RunResult& r, std::ostream& os) {
-  char line[256];
+  char line[512];   // the lattice line carries a file name
   std::snprintf(line, sizeof line, "spoutflow %s  %s  %lld particles  %lld steps of %.3g s  (%.4g s simulated, %s, %s)\n",
                 r.version.c_str(), r.scene.c_str(), (long long)r.particles, (long long)r.steps, r.dt, r.simulated_time,
                 r.precision.c_str(), r.integrator.c_str());
@@ -445,9 +461,13 @@ void print_summary(const RunResult& r, std::ostream& os) {
   const GasReport& g = r.gas_report;
   if (g.lattice) {
     std::snprintf(line, sizeof line,
-                  "gas: lattice %dx%dx%d (dx %.3g m, dt %.3g s, %d per particle step), %s, tau %.6f, Mach %.3g, "
-                  "nozzle Re %.3g\n     spin-up %lld steps%s in %.1f s (%.3g MLUPS)%s%s\n",
-                  g.nx, g.ny, g.nz, g.dx, g.dt, g.substeps, g.coupling.c_str(), g.tau, g.mach, g.reynolds,
+                  // u_lb is what lattice.mach_limit bounds; the Mach number u/c_s is 1.73 times it, so
+                  // the two are printed under their own names.
+                  "gas: lattice %dx%dx%d (dx %.3g m, dt %.3g s, %d per particle step), %s, tau %.6f, "
+                  "inlet u_lb %.3g (lattice.mach_limit %.3g; Mach u/c_s %.3g), nozzle Re %.3g\n"
+                  "     spin-up %lld steps%s in %.1f s (%.3g MLUPS)%s%s\n",
+                  g.nx, g.ny, g.nz, g.dx, g.dt, g.substeps, g.coupling.c_str(), g.tau, g.u_lb, g.mach_limit, g.mach,
+                  g.reynolds,
                   (long long)g.spinup_steps, g.converged ? " (steady)" : "", g.spinup_seconds, g.mlups,
                   g.average_steps > 0 ? ", then averaged" : "",
                   g.field_from.empty() ? "" : (", field from " + g.field_from).c_str());
@@ -469,9 +489,15 @@ void print_summary(const RunResult& r, std::ostream& os) {
   os << line;
   for (int z = 0; z < num_zones; ++z) {
     const ZoneResult& zr = r.zones[z];
-    std::snprintf(line, sizeof line, "  %-12s %7.1f%% %+10.4f %10s %9.4f %10lld %7.3f %7.3f %+10.4f\n", zone_name(z),
-                  100.0 * zr.fraction, zr.mean_vz, median_text(zr.median_vz, zr.median_vz_open, "%+.4f").c_str(), zr.std_vz,
-                  (long long)zr.impacts, zr.mean_e_n, zr.mean_e_t, g.zone_uz[z]);
+    // A zone no particle was sampled in has no velocity statistics, one without impacts no mean
+    // coefficients: a dash, where 0.000 would read as a measured value.
+    const bool sampled = zr.samples > 0, hit = zr.impacts > 0;
+    std::snprintf(line, sizeof line, "  %-12s %7.1f%% %s %s %s %10lld %s %s %+10.4f\n", zone_name(z), 100.0 * zr.fraction,
+                  sampled ? formatted("%+10.4f", zr.mean_vz).c_str() : dash(10).c_str(),
+                  sampled ? aligned_right(median_text(zr.median_vz, zr.median_vz_open, "%+.4f"), 10).c_str() : dash(10).c_str(),
+                  sampled ? formatted("%9.4f", zr.std_vz).c_str() : dash(9).c_str(), (long long)zr.impacts,
+                  hit ? formatted("%7.3f", zr.mean_e_n).c_str() : dash(7).c_str(),
+                  hit ? formatted("%7.3f", zr.mean_e_t).c_str() : dash(7).c_str(), g.zone_uz[z]);
     os << line;
   }
   os << "  (velocities in m/s; gas u_z: mean over the zone's gas volume; e_n, e_t: mean coefficients applied at the\n"
