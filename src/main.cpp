@@ -1,17 +1,21 @@
-// main.cpp: the `spoutflow` command line: run a scene, validate one, print the version.
+// main.cpp: the `spoutflow` command line: run a scene, validate one, list the scene keys, print
+// the version.
 // Exit codes: 0 success, 2 bad input (scene or command line), 3 numerical failure (particles
 // became non-finite or ended inside a wall), 4 I/O failure, 5 not enough memory.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "kokkos_session.hpp"
 #include "scene.hpp"
+#include "scene_keys.hpp"
 #include "scene_setup.hpp"
 #include "simulation.hpp"
 #include "summary.hpp"
@@ -23,6 +27,17 @@
 namespace {
 
 enum Exit { exit_ok = 0, exit_input = 2, exit_numerics = 3, exit_io = 4, exit_memory = 5 };
+
+// A command line that parses but cannot be honoured (exit code 2, as bad input).
+struct CommandLineError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 
 struct RunArgs {
   std::string scene;
@@ -44,7 +59,55 @@ void apply_overrides(spoutflow::Scene& s, const RunArgs& a) {
   if (a.out) s.output_dir = *a.out;
   if (a.snapshots) s.snapshot_interval = *a.snapshots;
   if (a.precision) s.precision = *a.precision == "float" ? spoutflow::Precision::float32 : spoutflow::Precision::float64;
+  // The warm-up must end before the run does. The scene's, under a shorter --steps or --time (a
+  // quick try of a long scene), is shortened with a notice; a --warmup is refused naming the flag,
+  // since the user asked for exactly that value. The scene's own lengths the loader has judged.
+  const double simulated = s.steps > 0 ? double(s.steps) * s.dt : s.duration;
+  if (s.warmup >= simulated && (a.warmup || a.steps || a.time)) {
+    const std::string length = a.steps  ? "--steps " + std::to_string(*a.steps) + " x run.dt " + number(s.dt) + " s"
+                               : a.time ? "--time " + number(*a.time)
+                               : s.steps > 0 ? "the scene's run.steps x run.dt"
+                                             : "the scene's run.duration";
+    if (a.warmup)
+      throw CommandLineError("--warmup " + number(*a.warmup) + ": must be < the simulated time, " + number(simulated) +
+                             " s (" + length + ")");
+    const double shorter = 0.5 * simulated;
+    std::cerr << "spoutflow: note: " << s.source << ": run.warmup = " << number(s.warmup) << " s is not shorter than the "
+              << number(simulated) << " s of " << length << ": the warm-up is shortened to " << number(shorter)
+              << " s, half the run (--warmup T sets it)\n";
+    s.warmup = shorter;
+  }
   spoutflow::validate_scene(s);
+}
+
+// Seconds for an option, refused with a readable range (CLI::PositiveNumber would print the
+// range DBL_MIN to DBL_MAX in full, 300 digits).
+CLI::Validator seconds(bool zero_allowed) {
+  return CLI::Validator(
+      [zero_allowed](std::string& text) -> std::string {
+        double v = 0.0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == text.size() && std::isfinite(v) && (zero_allowed ? v >= 0.0 : v > 0.0)) return std::string();
+        return text + ": must be a number of seconds " + (zero_allowed ? ">= 0" : "> 0");
+      },
+      zero_allowed ? "SECONDS >= 0" : "SECONDS > 0");
+}
+
+// Kokkos takes out of its argv the flags it knows; the rest it would ignore (3.4 silently).
+void refuse_ignored(const spoutflow::KokkosSession& kokkos) {
+  if (kokkos.ignored().empty()) return;
+  std::string list;
+  for (const auto& f : kokkos.ignored()) list += (list.empty() ? "'" : ", '") + f + "'";
+  const int v = KOKKOS_VERSION;   // 30401: 3.4.1
+  const std::string version = std::to_string(v / 10000) + "." + std::to_string(v / 100 % 100) + "." + std::to_string(v % 100);
+  throw CommandLineError("Kokkos " + version + " does not know " + list +
+                         " and would ignore it (its flags: spoutflow run SCENE --kokkos-help; "
+                         "the thread count: --threads N)");
 }
 
 // summary.json, impacts.csv, zones.csv and the statistics tables of one run, each written atomically.
@@ -58,8 +121,9 @@ void write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
 int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
   spoutflow::Scene s = spoutflow::load_scene(a.scene);
   apply_overrides(s, a);
-  spoutflow::prepare_output_dir(s.output_dir);
   spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
+  refuse_ignored(kokkos);   // before the output folder is touched
+  spoutflow::prepare_output_dir(s.output_dir);
   spoutflow::RunOptions opts;
   opts.quiet = a.quiet;
   opts.write_outputs = true;
@@ -91,6 +155,8 @@ int do_run(const RunArgs& a, const std::vector<std::string>& kokkos_args) {
 int do_compare(const RunArgs& a, const std::vector<std::string>& models, const std::vector<std::string>& kokkos_args) {
   spoutflow::Scene base = spoutflow::load_scene(a.scene);
   apply_overrides(base, a);
+  spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
+  refuse_ignored(kokkos);
   std::vector<spoutflow::Scene> scenes;
   for (const auto& m : models) {
     spoutflow::Scene s = base;
@@ -100,7 +166,6 @@ int do_compare(const RunArgs& a, const std::vector<std::string>& models, const s
     spoutflow::prepare_output_dir(s.output_dir);
     scenes.push_back(s);
   }
-  spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
   spoutflow::RunOptions opts;
   opts.quiet = a.quiet;
   std::vector<spoutflow::RunResult> results;
@@ -118,14 +183,15 @@ int do_compare(const RunArgs& a, const std::vector<std::string>& models, const s
   return exit_ok;
 }
 
-int do_validate(const std::string& path) {
-  const spoutflow::Scene s = spoutflow::load_scene(path);
-  const double room = spoutflow::check_injection_region(s);
+// The scene with the run options applied, through every check `run` makes before it starts.
+int do_validate(const RunArgs& a) {
+  spoutflow::Scene s = spoutflow::load_scene(a.scene);
+  apply_overrides(s, a);
+  const double room = spoutflow::check_runnable(s);
   const double gib = double(spoutflow::particle_bytes(s)) / (1024.0 * 1024.0 * 1024.0);
   std::printf("%s: valid. %lld particles (%s, %.3f GiB), %lld steps of %.3g s, %.1f %% of the injection region is free\n",
-              path.c_str(), (long long)s.count, spoutflow::to_string(s.precision), gib, (long long)s.total_steps(), s.dt,
+              a.scene.c_str(), (long long)s.count, spoutflow::to_string(s.precision), gib, (long long)s.total_steps(), s.dt,
               100.0 * room);
-  spoutflow::check_memory(s);
   return exit_ok;
 }
 
@@ -134,7 +200,8 @@ int do_validate(const std::string& path) {
 int main(int argc, char** argv) {
   CLI::App app{"spoutflow " SPOUTFLOW_VERSION
                ": Euler-Lagrange particles in a spout-fluid bed with a draft tube (Kokkos).\n"
-               "Kokkos options (--kokkos-...) and KOKKOS_* / OMP_* variables pass through to Kokkos."};
+               "Kokkos options (--kokkos-...) and KOKKOS_* / OMP_* variables pass through to Kokkos (run, compare);\n"
+               "a --kokkos-... flag this Kokkos does not know is refused."};
   app.set_version_flag("--version", std::string("spoutflow ") + SPOUTFLOW_VERSION + " (Kokkos " +
                                         std::to_string(KOKKOS_VERSION) + ")");
   app.require_subcommand(1);
@@ -147,14 +214,17 @@ int main(int argc, char** argv) {
     sub->add_option("scene", ra.scene, "scene file (TOML), e.g. scenes/wurster.toml")->required();
     sub->add_option("--particles,-n", ra.particles, "number of particles (overrides particles.count)")->check(CLI::Range(1ll, 4294967295ll));
     auto* steps = sub->add_option("--steps", ra.steps, "number of time steps (overrides run.steps/duration)")->check(CLI::Range(1ll, (long long)1e12));
-    sub->add_option("--time,-t", ra.time, "simulated time in s (overrides run.duration)")->check(CLI::PositiveNumber)->excludes(steps);
-    sub->add_option("--warmup", ra.warmup, "simulated seconds before statistics are sampled (overrides run.warmup)")->check(CLI::NonNegativeNumber);
+    sub->add_option("--time,-t", ra.time, "simulated time in s (overrides run.duration)")->check(seconds(false))->excludes(steps);
+    sub->add_option("--warmup", ra.warmup,
+                    "simulated seconds before statistics are sampled (overrides run.warmup; the scene's is halved to fit "
+                    "a shorter --steps/--time)")
+        ->check(seconds(true));
     sub->add_option("--threads", ra.threads, "host threads (OpenMP); default: OMP_NUM_THREADS or all cores")->check(CLI::Range(1, 4096));
     sub->add_option("--seed", ra.seed, "random seed (overrides run.seed)");
     sub->add_option("--out,-o", ra.out, "output folder (overrides output.dir)");
     sub->add_option("--precision", ra.precision, "float or double (overrides run.precision)")->check(CLI::IsMember({"float", "double"}));
     sub->add_option("--snapshots", ra.snapshots, "s between HDF5 particle snapshots, 0: none (overrides output.snapshot_interval)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(seconds(true));
     sub->add_flag("--quiet,-q", ra.quiet, "no progress line");
   };
   CLI::App* run = app.add_subcommand(
@@ -172,9 +242,31 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::IsMember(spoutflow::wall_model_presets()));
 
-  std::string vpath;
-  CLI::App* val = app.add_subcommand("validate", "check a scene without running it (reports the memory estimate)");
-  val->add_option("scene", vpath, "scene file (TOML)")->required();
+  CLI::App* val = app.add_subcommand(
+      "validate", "check a scene, with the run options applied, as `run` does before it starts (and report the memory "
+                  "estimate), without running it");
+  add_run_options(val);
+
+  bool markdown = false;
+  CLI::App* keys = app.add_subcommand(
+      "keys", "list every scene table and key: type, unit, allowed values, default, meaning");
+  keys->add_flag("--markdown", markdown, "as the Markdown page docs/scene-keys.md, with the terms and codes of the output");
+
+  // CLI11 reports a mistyped subcommand as a missing one: say which exist. Top-level options
+  // (--help, --version) take no values, so the first argument not starting with '-' is the subcommand.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "spoutflow: unknown subcommand '" << argv[1] << "': the subcommands are " << names
+                << " (see spoutflow --help)\n";
+      return exit_input;
+    }
+  }
 
   try {
     app.parse(argc, argv);
@@ -183,10 +275,13 @@ int main(int argc, char** argv) {
     return rc == 0 ? exit_ok : exit_input;
   }
   std::vector<std::string> kokkos_args;
-  for (const auto* sub : {&app, static_cast<CLI::App*>(run), cmp}) {
+  for (const auto* sub : {&app, static_cast<CLI::App*>(run), cmp, val, keys}) {
     for (const auto& extra : sub->remaining()) {
-      if (extra.rfind("--kokkos", 0) != 0) {
-        std::cerr << "spoutflow: unknown argument '" << extra << "' (see spoutflow --help)\n";
+      // validate and keys start no Kokkos: a --kokkos-* flag would do nothing there.
+      if (extra.rfind("--kokkos", 0) != 0 || val->parsed() || keys->parsed()) {
+        std::cerr << "spoutflow: unknown argument '" << extra << "'"
+                  << (extra.rfind("--kokkos", 0) == 0 ? " (validate and keys do not start Kokkos)" : "")
+                  << " (see spoutflow --help)\n";
         return exit_input;
       }
       kokkos_args.push_back(extra);
@@ -196,7 +291,14 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return do_run(ra, kokkos_args);
     if (cmp->parsed()) return do_compare(ra, models, kokkos_args);
-    return do_validate(vpath);
+    if (keys->parsed()) {
+      std::cout << spoutflow::scene_keys_text(markdown);
+      return exit_ok;
+    }
+    return do_validate(ra);
+  } catch (const CommandLineError& e) {
+    std::cerr << "spoutflow: " << e.what() << "\n";
+    return exit_input;
   } catch (const spoutflow::ResourceError& e) {
     std::cerr << "spoutflow: " << e.what() << "\n";
     return exit_memory;
