@@ -4,7 +4,7 @@ include(Catch)
 
 add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp test_impact_models.cpp
                test_wall_models_push.cpp test_io.cpp test_restart.cpp test_particle_sort.cpp test_sdf_grid.cpp test_statistics.cpp
-               test_lattice.cpp test_lattice_run.cpp test_steady_state.cpp test_lattice_walls.cpp test_scene_setup.cpp)
+               test_lattice.cpp test_lattice_run.cpp test_steady_state.cpp test_lattice_walls.cpp test_scene_setup.cpp test_messages.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # test_io.cpp reads checkpoints with the HDF5 C API itself, independently of H5In.
@@ -31,6 +31,47 @@ add_test(NAME cli.missing_scene COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=ru
          -DRC=2 "-DMATCH=no-such-scene\\.toml.*cannot open scene file" -P ${_expect})
 add_test(NAME cli.bad_particles COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=run|${PROJECT_SOURCE_DIR}/scenes/wurster.toml|--particles|0
          -DRC=2 "-DMATCH=--particles.*0 not in range" -P ${_expect})
+# validate makes every check run makes before it starts (check_runnable), with the run options applied.
+set(_scenes ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+set(_flagship ${PROJECT_SOURCE_DIR}/scenes/wurster.toml)
+add_test(NAME cli.validate_lattice_cells COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${_scenes}/lattice_1024.toml
+         -DRC=2 "-DMATCH=lattice_1024\\.toml: \\[lattice\\] \\(cells_across = 1024.*more than 2\\^31 - 1 cells.*lattice\\.cells_across <= [0-9]+ for this vessel"
+         -P ${_expect})
+add_test(NAME cli.validate_lattice_memory COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${_scenes}/lattice_800.toml
+         -DRC=5 "-DMATCH=lattice_800\\.toml: \\[lattice\\].*do not fit in 80 % of the .* available: lower lattice\\.cells_across"
+         -P ${_expect})
+add_test(NAME cli.validate_lattice_stability COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${_scenes}/lattice_no_subgrid.toml
+         -DRC=2 "-DMATCH=smagorinsky = 0\\).*unstable.*refine the lattice to dx <= [0-9.e-]+ m \\(it is 0\\.00625 m.*lattice\\.cells_across >= [0-9]+, beyond the key's limit of 1024: set lattice\\.smagorinsky > 0"
+         -P ${_expect})
+add_test(NAME cli.validate_bogus_option COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${_flagship}|-n|100|--bogus|x
+         -DRC=2 "-DMATCH=unknown argument '--bogus'" -P ${_expect})
+add_test(NAME cli.validate_kokkos_flag COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${_flagship}|--kokkos-disable-warnings
+         -DRC=2 "-DMATCH=unknown argument '--kokkos-disable-warnings' \\(validate and keys do not start Kokkos\\)" -P ${_expect})
+# README "Scenes": an empty scene runs 100 000 particles at dt 1e-4 s for 1 s.
+add_test(NAME cli.validate_empty_scene COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${_scenes}/empty.toml
+         -DRC=0 "-DMATCH=empty\\.toml: valid\\. 100000 particles \\(double, [0-9.]+ GiB\\), 10000 steps of 0\\.0001 s" -P ${_expect})
+# The flagship's 7 s warm-up under --steps 10 (0.005 s): halved to fit, with a notice; a --warmup that does not fit is refused.
+add_test(NAME cli.validate_overrides COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${_flagship}|-n|100|--steps|10
+         -DRC=0 "-DMATCH=wurster\\.toml: valid\\. 100 particles .*, 10 steps of 0\\.0005 s.*note: .*wurster\\.toml: run\\.warmup = 7 s is not shorter than the 0\\.005 s of --steps 10 x run\\.dt 0\\.0005 s: the warm-up is shortened to 0\\.0025 s"
+         -P ${_expect})
+add_test(NAME cli.warmup_flag COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=run|${_flagship}|--time|0.1|--warmup|1
+         -DRC=2 "-DMATCH=--warmup 1: must be < the simulated time, 0\\.1 s \\(--time 0\\.1\\)" -P ${_expect})
+add_test(NAME cli.time_negative COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=run|${_flagship}|--time|-1
+         -DRC=2 "-DMATCH=--time: -1: must be a number of seconds > 0" -P ${_expect})
+add_test(NAME cli.unknown_subcommand COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=frobnicate|${_flagship}
+         -DRC=2 "-DMATCH=unknown subcommand 'frobnicate': the subcommands are run, compare, validate, keys" -P ${_expect})
+# A --kokkos-* flag this Kokkos does not take is refused before the output folder is made; one it takes runs.
+add_test(NAME cli.kokkos_unknown_flag COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+         -DARGS=run|${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml|-n|10|--steps|2|-q|--out|${CMAKE_CURRENT_BINARY_DIR}/cli-kokkos-bad|--kokkos-bogus=1
+         -DRC=2 "-DMATCH=Kokkos [0-9]+\\.[0-9]+\\.[0-9]+ does not know '--kokkos-bogus=1' and would ignore it" -P ${_expect})
+add_test(NAME cli.kokkos_known_flag COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+         -DARGS=run|${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml|-n|10|--steps|2|-q|--out|${CMAKE_CURRENT_BINARY_DIR}/cli-kokkos-good|--kokkos-disable-warnings
+         -DRC=0 "-DMATCH=summary written to" -P ${_expect})
+# Every scene key, from the schema; docs/scene-keys.md is that output, byte for byte.
+add_test(NAME cli.keys COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=keys
+         -DRC=0 "-DMATCH=\\[lattice\\].*mach_limit .*largest inlet velocity in lattice units" -P ${_expect})
+add_test(NAME docs.scene_keys COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DDOC=${PROJECT_SOURCE_DIR}/docs/scene-keys.md
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_scene_keys.cmake)
 add_test(NAME cli.small_run COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-small -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_small_run.cmake)
 set_tests_properties(cli.small_run PROPERTIES FIXTURES_SETUP small_run_output)

@@ -344,7 +344,7 @@ TEST_CASE("lattice: the flagship jet without a subgrid model is refused before i
     INFO(m);
     CHECK(m.find("tau = 0.5000") != std::string::npos);
     CHECK(m.find("smagorinsky > 0") != std::string::npos);
-    CHECK(m.find("coarsen") != std::string::npos);
+    CHECK(m.find("refine the lattice to dx <= ") != std::string::npos);   // a finer lattice raises tau
   }
   LatticeUnitsInput fast = flagship_units(32, 0.1);
   fast.u_lb_max = 0.35;
