@@ -16,15 +16,16 @@ if(SPOUTFLOW_BUILD_TESTS)
   set(_push $<TARGET_FILE:spoutflow_bench_push>)
   set(_lat $<TARGET_FILE:spoutflow_bench_lattice>)
   # every option and its default, in the order --help lists them
-  set(_push_help "scene[^\n]*=scenes/wurster_analytic\\.toml" "--max-n[^\n]*=10000000" "--steps[^\n]*=20"
-      "--reps[^\n]*=3" "--models-n[^\n]*=100000" "--models-time[^\n]*=0\\.3" "--tables[^\n]*=\\[?scaling,models,stats,sort"
-      "--sort-n[^\n]*=1000000" "--lattice-scene[^\n]*=scenes/wurster\\.toml")
+  # (each default ends its line: "=20" is not "=200")
+  set(_push_help "scene[^\n]*=scenes/wurster_analytic\\.toml[ \n]" "--max-n[^\n]*=10000000[ \n]" "--steps[^\n]*=20[ \n]"
+      "--reps[^\n]*=3[ \n]" "--models-n[^\n]*=100000[ \n]" "--models-time[^\n]*=0\\.3[ \n]"
+      "--tables[^\n]*=\\[?scaling,models,stats,sort[] \n]" "--sort-n[^\n]*=1000000[ \n]" "--lattice-scene[^\n]*=scenes/wurster\\.toml[ \n]")
   list(JOIN _push_help ".*" _push_help)
   add_test(NAME perf.push_help COMMAND ${CMAKE_COMMAND} -DCLI=${_push} -DARGS=--help -DRC=0 "-DMATCH=${_push_help}" -P ${_expect})
   add_test(NAME perf.push_max_n_not_a_number COMMAND ${CMAKE_COMMAND} -DCLI=${_push} -DARGS=--max-n|abc -DRC=2
            "-DMATCH=--max-n.*abc" -P ${_expect})
   add_test(NAME perf.push_max_n_below_first_size COMMAND ${CMAKE_COMMAND} -DCLI=${_push} -DARGS=--max-n|5000 -DRC=2
-           "-DMATCH=--max-n.*5000 not in range \\[10000" -P ${_expect})
+           "-DMATCH=--max-n.*5000 not in range 10000 to 4294967295" -P ${_expect})
   add_test(NAME perf.push_unknown_table COMMAND ${CMAKE_COMMAND} -DCLI=${_push} -DARGS=--tables|scaling,bogus -DRC=2
            "-DMATCH=--tables.*bogus" -P ${_expect})
   add_test(NAME perf.push_unknown_option COMMAND ${CMAKE_COMMAND} -DCLI=${_push} -DARGS=--max-m|100000 -DRC=2
@@ -36,8 +37,8 @@ if(SPOUTFLOW_BUILD_TESTS)
   add_test(NAME perf.push_missing_lattice_scene COMMAND ${CMAKE_COMMAND} -DCLI=${_push}
            -DARGS=${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml|--lattice-scene|no-such.toml -DRC=2
            "-DMATCH=no-such\\.toml: cannot open scene file" -P ${_expect})
-  set(_lat_help "--sizes[^\n]*=\\[?64,128,192,256" "--precision[^\n]*=both" "--reps[^\n]*=3" "--updates[^\n]*=2e\\+?0?8"
-      "--smagorinsky[^\n]*=0\\.1" "--no-stream")
+  set(_lat_help "--sizes[^\n]*=\\[?64,128,192,256[] \n]" "--precision[^\n]*=both[ \n]" "--reps[^\n]*=3[ \n]"
+      "--updates[^\n]*=2e\\+?0?8[ \n]" "--smagorinsky[^\n]*=0\\.1[ \n]" "--no-stream")
   list(JOIN _lat_help ".*" _lat_help)
   add_test(NAME perf.lattice_help COMMAND ${CMAKE_COMMAND} -DCLI=${_lat} -DARGS=--help -DRC=0 "-DMATCH=${_lat_help}" -P ${_expect})
   add_test(NAME perf.lattice_precision_half COMMAND ${CMAKE_COMMAND} -DCLI=${_lat} -DARGS=--precision|half -DRC=2
@@ -45,7 +46,7 @@ if(SPOUTFLOW_BUILD_TESTS)
   add_test(NAME perf.lattice_sizes_not_a_number COMMAND ${CMAKE_COMMAND} -DCLI=${_lat} -DARGS=--sizes|64,abc -DRC=2
            "-DMATCH=--sizes.*abc" -P ${_expect})
   add_test(NAME perf.lattice_sizes_out_of_range COMMAND ${CMAKE_COMMAND} -DCLI=${_lat} -DARGS=--sizes|0 -DRC=2
-           "-DMATCH=--sizes.*0 not in range \\[4 - 1024\\]" -P ${_expect})
+           "-DMATCH=--sizes.*0 not in range 4 to 1024" -P ${_expect})
   add_test(NAME perf.lattice_no_stream COMMAND ${CMAKE_COMMAND} -DCLI=${_lat}
            -DARGS=--no-stream|--sizes|8|--precision|float|--reps|1|--updates|1000 -DRC=0
            "-DMATCH=bandwidth: not measured \\(--no-stream\\).*\\|    8\\^3 \\|[^\n]*\\|         - \\|          - \\|" -P ${_expect})
