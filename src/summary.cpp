@@ -532,9 +532,12 @@ void print_summary(const RunResult& r, std::ostream& os) {
       std::snprintf(line, sizeof line, "  completed cycles  none in %.3g s measured\n", c.measured_time);
     os << line;
     print_cycle_survival(c, os);
-    std::snprintf(line, sizeof line, "  tube residence    mean %.4g s  median %.4g s  (%lld passes: %lld out the top, %lld back down)\n",
-                  c.residence.mean, c.residence.median, (long long)c.residence.count, (long long)c.exits_top,
-                  (long long)c.exits_bottom);
+    if (c.residence.count > 0)
+      std::snprintf(line, sizeof line, "  tube residence    mean %.4g s  median %.4g s  (%lld passes: %lld out the top, %lld back down)\n",
+                    c.residence.mean, c.residence.median, (long long)c.residence.count, (long long)c.exits_top,
+                    (long long)c.exits_bottom);
+    else
+      std::snprintf(line, sizeof line, "  tube residence    no pass through the tube in %.3g s measured\n", c.measured_time);
     os << line;
   }
   print_steady_state(r.steady, os);
