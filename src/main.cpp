@@ -53,7 +53,9 @@ struct RunArgs {
   bool quiet = false;
 };
 
-void apply_overrides(spoutflow::Scene& s, const RunArgs& a) {
+// A shortened warm-up is put into `a` as if given with --warmup, so the restart hint repeats it:
+// the restart's own --time would shorten the scene's warm-up to another value.
+void apply_overrides(spoutflow::Scene& s, RunArgs& a) {
   if (a.particles) s.count = *a.particles;
   if (a.steps) { s.steps = *a.steps; }
   if (a.time) { s.duration = *a.time; s.steps = 0; }
@@ -74,11 +76,12 @@ void apply_overrides(spoutflow::Scene& s, const RunArgs& a) {
     if (a.warmup)
       throw CommandLineError("--warmup " + number(*a.warmup) + ": must be < the simulated time, " + number(simulated) +
                              " s (" + length + ")");
-    const double shorter = 0.5 * simulated;
+    const double shorter = std::strtod(number(0.5 * simulated).c_str(), nullptr);  // as printed: 0.0375, not 0.037500000000000006
     std::cerr << "spoutflow: note: " << s.source << ": run.warmup = " << number(s.warmup) << " s is not shorter than the "
               << number(simulated) << " s of " << length << ": the warm-up is shortened to " << number(shorter)
               << " s, half the run (--warmup T sets it)\n";
     s.warmup = shorter;
+    a.warmup = shorter;
   }
   spoutflow::validate_scene(s);
 }
@@ -167,7 +170,7 @@ void write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
   for (const auto& [name, text] : spoutflow::statistics_tables(r)) spoutflow::write_file_atomic(dir + "/" + name, text);
 }
 
-int do_run(const std::string& program, const RunArgs& a, const std::vector<std::string>& kokkos_args) {
+int do_run(const std::string& program, RunArgs a, const std::vector<std::string>& kokkos_args) {
   spoutflow::Scene s = spoutflow::load_scene(a.scene);
   apply_overrides(s, a);
   spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
@@ -189,8 +192,8 @@ int do_run(const std::string& program, const RunArgs& a, const std::vector<std::
   for (const auto& t : spoutflow::statistics_tables(r)) std::cout << ", " << t.first;
   std::cout << ")\n";
   if (r.snapshots > 0)
-    std::cout << r.snapshots << " particle snapshots in " << s.output_dir << "/snapshots (ParaView: open "
-              << s.output_dir << "/particles.xdmf)\n";
+    std::cout << r.snapshots << (r.snapshots == 1 ? " particle snapshot in " : " particle snapshots in ") << s.output_dir
+              << "/snapshots (ParaView: open " << s.output_dir << "/particles.xdmf)\n";
   if (!r.checkpoint.empty())
     // The command on a line of its own, to be copied whole.
     std::cout << "checkpoint: " << r.checkpoint << " (continue with any --time above " << seconds(r.simulated_time)
@@ -205,7 +208,7 @@ int do_run(const std::string& program, const RunArgs& a, const std::vector<std::
 
 // The same scene and seed with each wall model in turn (every wall gets the preset; the
 // parameters stay those of the scene), and a table of what each does to the velocities.
-int do_compare(const RunArgs& a, const std::vector<std::string>& models, const std::vector<std::string>& kokkos_args) {
+int do_compare(RunArgs a, const std::vector<std::string>& models, const std::vector<std::string>& kokkos_args) {
   spoutflow::Scene base = spoutflow::load_scene(a.scene);
   apply_overrides(base, a);
   spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
@@ -237,7 +240,7 @@ int do_compare(const RunArgs& a, const std::vector<std::string>& models, const s
 }
 
 // The scene with the run options applied, through every check `run` makes before it starts.
-int do_validate(const RunArgs& a) {
+int do_validate(RunArgs a) {
   spoutflow::Scene s = spoutflow::load_scene(a.scene);
   apply_overrides(s, a);
   const double room = spoutflow::check_runnable(s);

@@ -107,6 +107,10 @@ if(Python3_FOUND)
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-restart -DPYTHON=${Python3_EXECUTABLE}
            -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf.py -DREADME=${PROJECT_SOURCE_DIR}/README.md
            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.cmake)
+  # every spoutflow command in the README's code blocks, run (small) from a folder like the repository root
+  add_test(NAME docs.readme_commands
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.py ${PROJECT_SOURCE_DIR}/README.md
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:spoutflow> ${CMAKE_CURRENT_BINARY_DIR}/readme-commands)
 else()
   message(WARNING "spoutflow: no python3: the plot and XDMF/restart CLI tests are not registered")
 endif()
