@@ -22,6 +22,26 @@ KOKKOS_INLINE_FUNCTION void phi12(Real z, Real& p1, Real& p2) {
   }
 }
 
+// Both segments are v(t) = v0 + F c(t) with c >= 0 (F the forcing: D or A), so a wall acts on
+// them alike. Resting or sliding contact: the wall takes the normal part of the velocity and of a
+// forcing into it.
+template <class Real>
+KOKKOS_INLINE_FUNCTION void constrain_to_plane(const Vec3<Real>& n, Vec3<Real>& v0, Vec3<Real>& F) {
+  v0 -= n * dot(v0, n);
+  const Real fn = dot(F, n);
+  if (fn < Real(0)) F -= n * fn;
+}
+// Held by two walls at once (a corner): only motion along their crease n1 x n2 is left.
+template <class Real>
+KOKKOS_INLINE_FUNCTION void constrain_to_crease(const Vec3<Real>& n1, const Vec3<Real>& n2, Vec3<Real>& v0, Vec3<Real>& F) {
+  Vec3<Real> e = cross(n1, n2);
+  const Real l = norm(e);
+  if (!(l > Real(0))) return;
+  e = e * (Real(1) / l);
+  v0 = e * dot(v0, e);
+  F = e * dot(F, e);
+}
+
 // Exponential (analytic relaxation) integrator, exact for frozen u, lambda, a and any step:
 //   v(t) = v0 + D t phi1(lambda t),  x(t) = x0 + v0 t + D t^2 phi2(lambda t),  D = lambda (u - v0) + a.
 // lambda = 0 gives the exact ballistic parabola. Unconditionally stable: v(t) moves on the
@@ -56,21 +76,8 @@ struct ExponentialSegment {
   KOKKOS_INLINE_FUNCTION Real max_speed(Real T) const { return max_speed_to(velocity(T)); }
   KOKKOS_INLINE_FUNCTION Real max_speed_to(const Vec3<Real>& v_end) const { return kmath::max(norm(v0), norm(v_end)); }
   KOKKOS_INLINE_FUNCTION Real normal_forcing(const Vec3<Real>& n) const { return dot(D, n); }
-  // Resting or sliding contact: the wall takes the normal part of the forcing and velocity.
-  KOKKOS_INLINE_FUNCTION void constrain(const Vec3<Real>& n) {
-    v0 -= n * dot(v0, n);
-    const Real dn = dot(D, n);
-    if (dn < Real(0)) D -= n * dn;
-  }
-  // Held by two walls at once (a corner): only motion along their crease n1 x n2 is left.
-  KOKKOS_INLINE_FUNCTION void crease(const Vec3<Real>& n1, const Vec3<Real>& n2) {
-    Vec3<Real> e = cross(n1, n2);
-    const Real l = norm(e);
-    if (!(l > Real(0))) return;
-    e = e * (Real(1) / l);
-    v0 = e * dot(v0, e);
-    D = e * dot(D, e);
-  }
+  KOKKOS_INLINE_FUNCTION void constrain(const Vec3<Real>& n) { constrain_to_plane(n, v0, D); }
+  KOKKOS_INLINE_FUNCTION void crease(const Vec3<Real>& n1, const Vec3<Real>& n2) { constrain_to_crease(n1, n2, v0, D); }
 };
 
 // Explicit Euler, the cheap baseline: x(t) = x0 + v0 t, v(t) = v0 + A t, A = lambda (u - v0) + a.
@@ -92,19 +99,8 @@ struct EulerSegment {
   KOKKOS_INLINE_FUNCTION Real max_speed(Real) const { return norm(v0); }   // the path moves at v0
   KOKKOS_INLINE_FUNCTION Real max_speed_to(const Vec3<Real>&) const { return norm(v0); }
   KOKKOS_INLINE_FUNCTION Real normal_forcing(const Vec3<Real>& n) const { return dot(A, n); }
-  KOKKOS_INLINE_FUNCTION void constrain(const Vec3<Real>& n) {
-    v0 -= n * dot(v0, n);
-    const Real an = dot(A, n);
-    if (an < Real(0)) A -= n * an;
-  }
-  KOKKOS_INLINE_FUNCTION void crease(const Vec3<Real>& n1, const Vec3<Real>& n2) {
-    Vec3<Real> e = cross(n1, n2);
-    const Real l = norm(e);
-    if (!(l > Real(0))) return;
-    e = e * (Real(1) / l);
-    v0 = e * dot(v0, e);
-    A = e * dot(A, e);
-  }
+  KOKKOS_INLINE_FUNCTION void constrain(const Vec3<Real>& n) { constrain_to_plane(n, v0, A); }
+  KOKKOS_INLINE_FUNCTION void crease(const Vec3<Real>& n1, const Vec3<Real>& n2) { constrain_to_crease(n1, n2, v0, A); }
 };
 
 // An integrator is a segment type and whether the gas is sampled at the start of the step
