@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cli.hpp"
 #include "kokkos_session.hpp"
 #include "lattice_solver.hpp"
 #include "stream_triad.hpp"
@@ -88,19 +89,8 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1.0, 1e13));
   app.add_option("--smagorinsky", smag, "Smagorinsky constant C_s (0: TRT alone)")->check(CLI::Range(0.0, 1.0));
   app.add_flag("--no-stream", no_stream, "skip the STREAM-triad bandwidth measurement: no roofline columns");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
   std::vector<std::string> kokkos_args;
-  for (const auto& extra : app.remaining()) {
-    if (extra.rfind("--kokkos", 0) != 0) {
-      std::fprintf(stderr, "spoutflow_bench_lattice: unknown argument '%s' (see --help)\n", extra.c_str());
-      return 2;
-    }
-    kokkos_args.push_back(extra);
-  }
+  if (const auto stop = spoutflow::parse_bench_args(app, argc, argv, "spoutflow_bench_lattice", kokkos_args)) return *stop;
   spoutflow::KokkosSession kokkos(0, kokkos_args);
   const double bw = no_stream ? 0.0 : spoutflow::stream_triad_bandwidth();
   std::printf("# spoutflow lattice benchmark: D3Q19 TRT + Smagorinsky (C_s %g), closed cubes, backend %s x %d, median of %d\n",

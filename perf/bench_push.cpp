@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cli.hpp"
 #include "kokkos_session.hpp"
 #include "stream_triad.hpp"
 #include "scene.hpp"
@@ -154,19 +155,8 @@ int bench(int argc, char** argv) {
       ->check(CLI::IsMember({"scaling", "models", "stats", "sort"}));
   app.add_option("--sort-n", sort_n, "particles of the sort table")->check(CLI::Range(1LL, 2147483646LL));
   app.add_option("--lattice-scene", lattice_scene, "scene of the sort table (a lattice gas; relative to the working folder)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
   std::vector<std::string> kokkos_args;
-  for (const auto& extra : app.remaining()) {
-    if (extra.rfind("--kokkos", 0) != 0) {
-      std::fprintf(stderr, "spoutflow_bench_push: unknown argument '%s' (see --help)\n", extra.c_str());
-      return 2;
-    }
-    kokkos_args.push_back(extra);
-  }
+  if (const auto stop = spoutflow::parse_bench_args(app, argc, argv, "spoutflow_bench_push", kokkos_args)) return *stop;
   auto want = [&tables](const char* t) { return std::find(tables.begin(), tables.end(), t) != tables.end(); };
   // Both scenes before the first run: a missing one must not end the benchmark an hour in.
   const spoutflow::Scene base = load(scene_path, "the scene");
