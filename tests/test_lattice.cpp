@@ -70,6 +70,22 @@ LatticeBox cube(int nx, int ny, int nz, bool periodic) {
   return b;
 }
 
+// A random state near rest (density 1 +- 1 %, |u_k| <= 0.05) at equilibrium: a start whose
+// mass and momentum are not special, for the conservation tests.
+template <class Solver>
+void random_equilibrium(Solver& s, unsigned seed) {
+  auto u = Kokkos::create_mirror_view(s.u);
+  auto r = Kokkos::create_mirror_view(s.rho);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> d(-1, 1);
+  for (std::size_t c = 0; c < u.extent(0); ++c) {
+    r(c) = 1.0 + 0.01 * d(rng);
+    for (int k = 0; k < 3; ++k) u(c, k) = 0.05 * d(rng);
+  }
+  Kokkos::deep_copy(s.u, u);
+  Kokkos::deep_copy(s.rho, r);
+  s.set_equilibrium();
+}
 template <class Solver>
 long double total_mass(const Solver& s) {
   auto f = s.host_populations();
@@ -161,19 +177,7 @@ TEST_CASE("lattice: mass is conserved in a closed box with Smagorinsky", "[latti
   auto geom = build_lattice_geometry<double, Mem>(AllGas{}, cube(12, 10, 8, false), LatticeInlet{}, 1.0);
   CHECK(geom.n_links[link_noslip] > 0);
   LatticeSolver<double, Kokkos::Serial> s(geom, unit_lattice(0.52, 0.15));   // tiny lattice: see Poiseuille
-  {
-    auto u = Kokkos::create_mirror_view(s.u);
-    auto r = Kokkos::create_mirror_view(s.rho);
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> d(-1, 1);
-    for (std::size_t c = 0; c < u.extent(0); ++c) {
-      r(c) = 1.0 + 0.01 * d(rng);
-      for (int k = 0; k < 3; ++k) u(c, k) = 0.05 * d(rng);
-    }
-    Kokkos::deep_copy(s.u, u);
-    Kokkos::deep_copy(s.rho, r);
-  }
-  s.set_equilibrium();
+  random_equilibrium(s, 7);
   const long double m0 = total_mass(s);
   s.step(500);
   const long double m1 = total_mass(s);
@@ -199,19 +203,7 @@ TEST_CASE("lattice: mass is conserved in a closed off-axis pipe, where the curve
     CHECK(off_half > 100);
   }
   LatticeSolver<double, Kokkos::Serial> s(geom, unit_lattice(0.52, 0.15));   // tiny lattice: see Poiseuille
-  {
-    auto u = Kokkos::create_mirror_view(s.u);
-    auto r = Kokkos::create_mirror_view(s.rho);
-    std::mt19937 rng(8);
-    std::uniform_real_distribution<double> d(-1, 1);
-    for (std::size_t c = 0; c < u.extent(0); ++c) {
-      r(c) = 1.0 + 0.01 * d(rng);
-      for (int k = 0; k < 3; ++k) u(c, k) = 0.05 * d(rng);
-    }
-    Kokkos::deep_copy(s.u, u);
-    Kokkos::deep_copy(s.rho, r);
-  }
-  s.set_equilibrium();
+  random_equilibrium(s, 8);
   const long double m0 = total_mass(s);
   s.step(500);
   const long double m1 = total_mass(s);
