@@ -338,32 +338,51 @@ TEST_CASE("lattice: the flux through a plane above the distributor is the specif
     LatticeSolver<double> s(ic.geom, ic.units, opt);
     const auto d = ic.geom.dims;
     const int k = int((0.5 * ic.units.dx - ic.geom.origin[2]) / ic.units.dx);   // the first layer of gas
+    // and a layer in the fountain, halfway between the tube's top (4.5 cm) and the lid (6 cm)
+    const int kf = int((0.0525 - ic.geom.origin[2]) / ic.units.dx);
     const auto fl = ic.geom.flags;
     const auto rho = s.rho;
     const auto u = s.u;
-    auto flux = [&]() {   // m^3/s at rho0
+    auto layer_sum = [&](int kk, bool momentum) {   // sum over the layer's gas cells of rho u_z, or of u_z
       double sum = 0;
       Kokkos::parallel_reduce("test::plane_flux", d.nx * d.ny, KOKKOS_LAMBDA(const int c2, double& a) {
-        const int c = d.index(c2 % d.nx, c2 / d.nx, k);
-        if (fl(c) != lattice_solid) a += rho(c) * u(c, 2);
+        const int c = d.index(c2 % d.nx, c2 / d.nx, kk);
+        if (fl(c) != lattice_solid) a += momentum ? rho(c) * u(c, 2) : u(c, 2);
       }, sum);
-      return sum * ic.units.dx * ic.units.dx * ic.units.velocity_to_physical();
+      return sum * ic.units.velocity_to_physical();
     };
+    const auto fk = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), fl);
+    int gas_cells = 0;   // in the fountain layer
+    for (int c2 = 0; c2 < d.nx * d.ny; ++c2) gas_cells += fk(d.index(c2 % d.nx, c2 / d.nx, kf)) != lattice_solid;
     s.step(300);
-    double mean = 0, lo = 1e30, hi = -1e30;
+    double mean = 0, lo = 1e30, hi = -1e30, fountain_uz = 0;
     const int n = 600;
     for (int st = 0; st < n; ++st) {
       s.step(1);
-      const double q = flux();
+      const double q = layer_sum(k, true) * ic.units.dx * ic.units.dx;   // m^3/s at rho0
       mean += q / n;
       lo = std::fmin(lo, q);
       hi = std::fmax(hi, q);
+      fountain_uz += layer_sum(kf, false) / gas_cells / n;
     }
     CHECK(s.check().nonfinite == 0);
     std::printf("[lattice] %d cells across: flux through z = %.4f m %.5f m^3/s (steps %lld-%lld: %.5f to %.5f), "
                 "specified %.5f\n", cells, ic.geom.origin[2] + (k + 0.5) * ic.units.dx, mean, s.steps() - n + 1,
                 s.steps(), lo, hi, ic.specified);
     CHECK(mean == Approx(ic.specified).epsilon(0.01));
+    // The fountain's gas mean u_z (a plain mean over gas cells, as the zone means are) is the
+    // inflow over the layer's gas area (its gas cells x dx^2), to the pressure waves' 1 %; on the
+    // flagship's 24 cells that area is pi R^2 to 1 % (16 cells: +3.5 %, a staircase of 208
+    // cells), so there it is the inflow over the vessel's cross-section, 0.02969 / (pi 0.075^2)
+    // = 1.680 m/s.
+    const double R = 0.075, expected = ic.specified / (pi * R * R);
+    const double area = gas_cells * ic.units.dx * ic.units.dx;
+    CHECK(fountain_uz == Approx(ic.specified / area).epsilon(0.01));
+    if (cells == 24) CHECK(fountain_uz == Approx(expected).epsilon(0.01));
+    std::printf("[lattice] %d cells across: fountain layer z = %.4f m: mean u_z %.4f m/s over %d gas cells "
+                "(area %.5f m^2, pi R^2 %.5f), inflow / pi R^2 = %.4f m/s\n", cells,
+                ic.geom.origin[2] + (kf + 0.5) * ic.units.dx, fountain_uz, gas_cells,
+                area, pi * R * R, expected);
   }
 }
 
