@@ -98,24 +98,31 @@ TEST_CASE("Transient and two-way coupling advance the gas with the particles", "
   t.lattice.coupling = Coupling::transient;
   Scene w = small((root / "two-way").string());
   w.lattice.coupling = Coupling::two_way;
-  w.count = 20000;   // enough particles in the jet to matter to the gas
+  w.count = 20000;   // enough particles to matter to the gas
   t.count = 20000;
-  const RunResult rt = run(t), rw = run(w);
-  for (const RunResult* r : {&rt, &rw}) {
+  // and the same two-way run with the cores started in the tube (the transient gas does not
+  // depend on the particles, so t is the reference of both)
+  Scene wt = w;
+  wt.output_dir = (root / "two-way-tube").string();
+  wt.region = RegionKind::tube;
+  const RunResult rt = run(t), rw = run(w), rwt = run(wt);
+  for (const RunResult* r : {&rt, &rw, &rwt}) {
     CHECK(r->errors == 0);
     CHECK(r->wall_violations == 0);
     for (int z = 0; z < num_zones; ++z) CHECK(std::isfinite(r->gas_report.zone_uz[z]));
   }
   CHECK(rw.gas_report.coupling == "two-way");
-  // the particles' drag reaches the gas: the same scene without it ends with another field
-  CHECK(rw.gas_report.zone_uz != rt.gas_report.zone_uz);
-  // and with the right sign: the cores fall through the annulus (they start there and, in 300
-  // steps, few reach the tube), so their drag pulls the annulus gas down: two-way u_z there is
-  // below the transient one (a drag deposited with the wrong sign pushes it up).
+  std::printf("[lattice] gas u_z, transient / two-way with cores from the annulus / from the tube: tube %.4f / %.4f / "
+              "%.4f m/s, annulus %.4f / %.4f / %.4f m/s\n", rt.gas_report.zone_uz[zone_tube],
+              rw.gas_report.zone_uz[zone_tube], rwt.gas_report.zone_uz[zone_tube], rt.gas_report.zone_uz[zone_annulus],
+              rw.gas_report.zone_uz[zone_annulus], rwt.gas_report.zone_uz[zone_annulus]);
+  // The particles' drag reaches the gas with the right sign (deposited with the wrong sign, it
+  // pushes the gas the other way). Cores started in the annulus fall through it (in 300 steps
+  // few reach the tube): their drag pulls the annulus gas down. Cores started in the tube rise
+  // at a few m/s in ~8 m/s of gas: their drag takes momentum out of the jet. (With cores in
+  // the tube the annulus gas rises instead: the loaded tube diverts gas into the annulus.)
   CHECK(rw.gas_report.zone_uz[zone_annulus] < rt.gas_report.zone_uz[zone_annulus]);
-  std::printf("[lattice] tube gas u_z: transient %.4f m/s, two-way %.4f m/s; annulus %.4f, %.4f\n",
-              rt.gas_report.zone_uz[zone_tube], rw.gas_report.zone_uz[zone_tube], rt.gas_report.zone_uz[zone_annulus],
-              rw.gas_report.zone_uz[zone_annulus]);
+  CHECK(rwt.gas_report.zone_uz[zone_tube] < rt.gas_report.zone_uz[zone_tube]);
 }
 
 TEST_CASE("An unstable lattice is refused before the run, naming tau and the remedy", "[lattice][run]") {
