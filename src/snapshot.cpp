@@ -13,12 +13,6 @@ namespace spoutflow {
 
 namespace {
 
-std::string step_name(const char* kind, std::int64_t step) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "snapshots/%s_%06lld.h5", kind, (long long)step);
-  return buf;
-}
-
 // A dataset of n values (IoError naming the file and dataset otherwise).
 template <class T>
 std::vector<T> read_sized(const H5In& in, const std::string& name, std::size_t n) {
@@ -56,7 +50,44 @@ std::string xdmf_document(const std::string& name, const std::string& grids) {
          "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n" + grids + "  </Grid>\n </Domain>\n</Xdmf>\n";
 }
 
+// The grid of a gas frame from its attributes, without its data (the resume of a series reads
+// only this; a frame of a fine lattice is hundreds of MB).
+GasFrame gas_grid(const H5In& in) {
+  GasFrame f;
+  f.time = in.attribute_double("time");
+  f.step = in.attribute_int("step");
+  f.nx = int(in.attribute_int("nx"));
+  f.ny = int(in.attribute_int("ny"));
+  f.nz = int(in.attribute_int("nz"));
+  f.dx = in.attribute_double("dx");
+  f.origin = {in.attribute_double("origin_x"), in.attribute_double("origin_y"), in.attribute_double("origin_z")};
+  return f;
+}
+
+std::size_t cells_of(const GasFrame& f) { return std::size_t(f.nx) * std::size_t(f.ny) * std::size_t(f.nz); }
+
 }  // namespace
+
+std::string snapshot_file(const char* kind, std::int64_t step) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "snapshots/%s_%06lld.h5", kind, (long long)step);
+  return buf;
+}
+
+std::optional<std::int64_t> snapshot_step(const std::string& name) {
+  for (const std::string kind : {"particles", "gas"}) {
+    const std::string head = "snapshots/" + kind + "_", tail = ".h5";
+    if (name.size() <= head.size() + tail.size() || name.rfind(head, 0) != 0 ||
+        name.compare(name.size() - tail.size(), tail.size(), tail) != 0)
+      continue;
+    const std::string digits = name.substr(head.size(), name.size() - head.size() - tail.size());
+    // 18 digits cannot overflow an int64; snapshot_file writes at least 6.
+    if (digits.size() > 18 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      return std::nullopt;
+    return std::int64_t(std::stoll(digits));
+  }
+  return std::nullopt;
+}
 
 void write_particle_frame(const std::string& path, const ParticleFrame& f) {
   H5Out out(path);
@@ -119,15 +150,8 @@ void write_gas_frame(const std::string& path, const GasFrame& f) {
 GasFrame read_gas_frame(const std::string& path) {
   const H5In in(path);
   in.verify();
-  GasFrame f;
-  f.time = in.attribute_double("time");
-  f.step = in.attribute_int("step");
-  f.nx = int(in.attribute_int("nx"));
-  f.ny = int(in.attribute_int("ny"));
-  f.nz = int(in.attribute_int("nz"));
-  f.dx = in.attribute_double("dx");
-  f.origin = {in.attribute_double("origin_x"), in.attribute_double("origin_y"), in.attribute_double("origin_z")};
-  const std::size_t cells = std::size_t(f.nx) * std::size_t(f.ny) * std::size_t(f.nz);
+  GasFrame f = gas_grid(in);
+  const std::size_t cells = cells_of(f);
   f.ux = read_sized<double>(in, "gas/ux", cells);
   f.uy = read_sized<double>(in, "gas/uy", cells);
   f.uz = read_sized<double>(in, "gas/uz", cells);
@@ -199,16 +223,43 @@ SnapshotSeries::SnapshotSeries(std::string out_dir, std::int64_t resume_step) : 
   std::error_code ec;
   std::filesystem::create_directories(dir_ + "/snapshots", ec);
   if (ec) throw IoError(dir_ + "/snapshots: cannot create the snapshot folder: " + ec.message());
-  if (resume_step <= 0) return;
+  if (resume_step > 0) resume(resume_step);
+}
+
+bool SnapshotSeries::found_in(const std::string& out_dir) {
+  std::error_code ec;
+  return std::filesystem::is_directory(out_dir + "/snapshots", ec);
+}
+
+void SnapshotSeries::resume(std::int64_t step) {
   for (const auto& e : std::filesystem::directory_iterator(dir_ + "/snapshots")) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("particles_", 0) != 0 || e.path().extension() != ".h5") continue;
+    const std::string rel = "snapshots/" + e.path().filename().string();
+    const std::optional<std::int64_t> named = snapshot_step(rel);
+    if (!named || *named > step) continue;   // later frames belong to the part this run redoes
     const H5In in(e.path().string());
-    const std::int64_t step = in.attribute_int("step");
-    if (step <= resume_step)
-      particles_.push_back({step, in.attribute_double("time"), in.extent("particles/x"), "snapshots/" + name});
+    if (rel.rfind("snapshots/particles_", 0) == 0) {
+      particles_.push_back({in.attribute_int("step"), in.attribute_double("time"), in.extent("particles/x"), rel});
+    } else {
+      gas_shape_ = gas_grid(in);
+      gas_.push_back({gas_shape_.step, gas_shape_.time, cells_of(gas_shape_), rel});
+    }
   }
-  std::sort(particles_.begin(), particles_.end(), [](const SnapshotRef& a, const SnapshotRef& b) { return a.step < b.step; });
+  const auto by_step = [](const SnapshotRef& a, const SnapshotRef& b) { return a.step < b.step; };
+  std::sort(particles_.begin(), particles_.end(), by_step);
+  std::sort(gas_.begin(), gas_.end(), by_step);
+  // An index the earlier part wrote may list frames past the step, which are not kept.
+  if (!particles_.empty() || std::filesystem::exists(dir_ + "/particles.xdmf")) write_particle_index();
+  if (!gas_.empty() || std::filesystem::exists(dir_ + "/gas.xdmf")) write_gas_index();
+}
+
+void SnapshotSeries::write_particle_index() {
+  write_file_atomic(dir_ + "/particles.xdmf", particles_xdmf(particles_));
+  written_.insert("particles.xdmf");
+}
+
+void SnapshotSeries::write_gas_index() {
+  write_file_atomic(dir_ + "/gas.xdmf", gas_xdmf(gas_, gas_shape_));
+  written_.insert("gas.xdmf");
 }
 
 void keep_lowest_ids(ParticleFrame& f, std::size_t n) {
@@ -233,23 +284,25 @@ void keep_lowest_ids(ParticleFrame& f, std::size_t n) {
 }
 
 std::string SnapshotSeries::add(const ParticleFrame& f) {
-  const std::string rel = step_name("particles", f.step);
+  const std::string rel = snapshot_file("particles", f.step);
   write_particle_frame(dir_ + "/" + rel, f);
+  written_.insert(rel);
   upsert(particles_, {f.step, f.time, f.size(), rel});
-  write_file_atomic(dir_ + "/particles.xdmf", particles_xdmf(particles_));
+  write_particle_index();
   return dir_ + "/" + rel;
 }
 
 std::string SnapshotSeries::add(const GasFrame& f) {
-  const std::string rel = step_name("gas", f.step);
+  const std::string rel = snapshot_file("gas", f.step);
   write_gas_frame(dir_ + "/" + rel, f);
+  written_.insert(rel);
   upsert(gas_, {f.step, f.time, f.ux.size(), rel});
   gas_shape_.nx = f.nx;
   gas_shape_.ny = f.ny;
   gas_shape_.nz = f.nz;
   gas_shape_.dx = f.dx;
   gas_shape_.origin = f.origin;
-  write_file_atomic(dir_ + "/gas.xdmf", gas_xdmf(gas_, gas_shape_));
+  write_gas_index();
   return dir_ + "/" + rel;
 }
 

@@ -9,6 +9,8 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -52,21 +54,38 @@ struct SnapshotRef {
 std::string particles_xdmf(const std::vector<SnapshotRef>& frames);
 std::string gas_xdmf(const std::vector<SnapshotRef>& frames, const GasFrame& grid);
 
+// A snapshot's file, relative to the output folder: "snapshots/particles_000100.h5" for kind
+// "particles" (or "gas") at step 100.
+std::string snapshot_file(const char* kind, std::int64_t step);
+// The step of a file named as snapshot_file() names them (a particle or gas snapshot); nullopt
+// for any other name.
+std::optional<std::int64_t> snapshot_step(const std::string& name);
+
 // Keeps the list of snapshots of a run and rewrites the XDMF files after each one.
 class SnapshotSeries {
  public:
-  // A run restarted at step `resume_step` keeps the earlier snapshots up to that step in its
-  // index; a fresh run (0) starts a new index.
+  // A run restarted at step `resume_step` keeps the earlier snapshots up to that step (particle
+  // and gas frames) in its indexes and rewrites them now, so that they list only the kept frames
+  // even when this run adds none; a fresh run (0) starts new indexes.
   explicit SnapshotSeries(std::string out_dir, std::int64_t resume_step = 0);
-  // Writes the frame and updates <out>/particles.xdmf; returns the file written.
+  // Whether `out_dir` holds snapshots a restart there would continue.
+  static bool found_in(const std::string& out_dir);
+  // Writes the frame and updates <out>/particles.xdmf (gas.xdmf); returns the file written.
   std::string add(const ParticleFrame& f);
   std::string add(const GasFrame& f);
   std::size_t particle_frames() const { return particles_.size(); }
+  // The files this series wrote, frames and indexes, relative to the output folder.
+  const std::set<std::string>& written() const { return written_; }
 
  private:
+  void resume(std::int64_t step);
+  void write_particle_index();
+  void write_gas_index();
+
   std::string dir_;
   std::vector<SnapshotRef> particles_, gas_;
   GasFrame gas_shape_;   // grid of the gas frames (the data are not kept)
+  std::set<std::string> written_;
 };
 
 // Keeps the particles with id < n (a fixed subset across the frames of a run).

@@ -72,6 +72,16 @@ void require_same_state(const std::string& a, const std::string& b) {
   CHECK(checked > 20);
 }
 
+// The frames an XDMF index lists: its grids named `kind`<step>.
+std::size_t frames_in(const std::string& path, const std::string& kind) {
+  std::ifstream xdmf(path);
+  const std::string xml((std::istreambuf_iterator<char>(xdmf)), std::istreambuf_iterator<char>());
+  const std::string grid = "<Grid Name=\"" + kind;
+  std::size_t frames = 0;
+  for (std::size_t at = xml.find(grid); at != std::string::npos; at = xml.find(grid, at + 1)) ++frames;
+  return frames;
+}
+
 }  // namespace
 
 TEST_CASE("A run split at a checkpoint equals the run in one piece, bit for bit", "[restart]") {
@@ -111,15 +121,11 @@ TEST_CASE("A run split at a checkpoint equals the run in one piece, bit for bit"
     CHECK(one.steady.rows[k].down == two.steady.rows[k].down);
   }
   CHECK(one.steady.transient_end == two.steady.transient_end);
-  // the restarted run wrote two frames; its index holds the first half's two as well
+  // the restarted run wrote two frames; its index holds the first half's two as well, of the
+  // particles and (a transient lattice) of the gas
   CHECK(two.snapshots == 2);
-  std::ifstream xdmf(split + "/particles.xdmf");
-  const std::string xml((std::istreambuf_iterator<char>(xdmf)), std::istreambuf_iterator<char>());
-  std::size_t frames = 0;
-  for (std::size_t at = xml.find("<Grid Name=\"particles_"); at != std::string::npos;
-       at = xml.find("<Grid Name=\"particles_", at + 1))
-    ++frames;
-  CHECK(frames == 4);
+  CHECK(frames_in(split + "/particles.xdmf", "particles_") == 4);
+  if (lattice) CHECK(frames_in(split + "/gas.xdmf", "gas_") == 4);
   CHECK(fs::exists(split + "/snapshots/particles_000100.h5"));
   CHECK(fs::exists(split + "/snapshots/particles_000400.h5"));
 }
