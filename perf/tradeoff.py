@@ -70,6 +70,8 @@ def main():
     ap.add_argument("--cli", default=os.path.join(ROOT, "build/release/bin/spoutflow"))
     ap.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "spoutflow-tradeoff"))
     args = ap.parse_args()
+    # The field's path goes into scene files, where a relative path is relative to the scene's folder.
+    args.work = os.path.abspath(args.work)
     if not os.access(args.cli, os.X_OK):
         sys.exit(f"{args.cli}: not found; build first (tools/setup.sh)")
     os.makedirs(args.work, exist_ok=True)

@@ -59,7 +59,10 @@ void apply_overrides(spoutflow::Scene& s, const RunArgs& a) {
   if (a.time) { s.duration = *a.time; s.steps = 0; }
   if (a.warmup) s.warmup = *a.warmup;
   if (a.seed) s.seed = *a.seed;
-  if (a.out) s.output_dir = *a.out;
+  if (a.out) {
+    if (a.out->empty()) throw CommandLineError("--out \"\": must name a folder");
+    s.output_dir = spoutflow::scene_path("", *a.out);   // the command line's paths: relative to the working folder
+  }
   if (a.snapshots) s.snapshot_interval = *a.snapshots;
   if (a.precision) s.precision = *a.precision == "float" ? spoutflow::Precision::float32 : spoutflow::Precision::float64;
   // The warm-up must end before the run does. The scene's, under a shorter --steps or --time (a
@@ -274,7 +277,7 @@ int main(int argc, char** argv) {
         ->check(seconds_option(true));
     sub->add_option("--threads", ra.threads, "host threads (OpenMP); default: OMP_NUM_THREADS or all cores")->check(CLI::Range(1, 4096));
     sub->add_option("--seed", ra.seed, "random seed (overrides run.seed)");
-    sub->add_option("--out,-o", ra.out, "output folder (overrides output.dir)");
+    sub->add_option("--out,-o", ra.out, "output folder, relative to the working folder (overrides output.dir)");
     sub->add_option("--precision", ra.precision, "float or double (overrides run.precision)")->check(CLI::IsMember({"float", "double"}));
     sub->add_option("--snapshots", ra.snapshots, "s between HDF5 particle snapshots, 0: none (overrides output.snapshot_interval)")
         ->check(seconds_option(true));

@@ -40,6 +40,18 @@ std::int64_t Scene::total_steps() const {
   return static_cast<std::int64_t>(n);
 }
 
+std::string scene_path(const std::string& file, const std::string& path) {
+  std::filesystem::path p = (std::filesystem::path(file).parent_path() / path).lexically_normal();
+  // "out/" is the folder "out": without the separator, names joined to it get a single '/'.
+  if (p.has_relative_path() && p.filename().empty()) p = p.parent_path();
+  return p.string();
+}
+
+std::string default_output_dir(const std::string& scene_file) {
+  const std::string stem = std::filesystem::path(scene_file).stem().string();
+  return stem.empty() ? "spoutflow-out" : "spoutflow-out/" + stem;
+}
+
 const char* to_string(Precision p) {
   switch (p) {
     case Precision::float32: return "float";
@@ -292,6 +304,7 @@ struct Key {
   std::optional<Value> unset;        // a stored value meaning "absent: derive it"; never valid in a file
   std::vector<std::string> also_sets;  // other keys of its table that storing it sets (a wall's model)
   bool takes_bool = false;           // an "off"/"on" choice: TOML false/true stand for them too
+  bool is_path = false;              // a file or folder, stored resolved against the file that sets it
   std::string meaning;               // one line for `spoutflow keys` (docs/scene-keys.md is its output)
   std::function<void(Scene&, const Value&)> store;
   std::function<Value(const Scene&)> load;  // empty when nothing of it stays in the Scene to re-check
@@ -379,6 +392,15 @@ Key text(const char* name, Field field) {
   Key k = make_key(Kind::text, name, {}, "");
   k.store = [field](Scene& s, const Value& v) { field(s) = std::get<std::string>(v); };
   k.load = [field](const Scene& s) { return Value(std::string(field(s))); };
+  return k;
+}
+
+// A file or folder. The loader stores it as scene_path() resolves it against the file that sets
+// it, so the Scene holds a path that means the same file from any working folder.
+template <class Field>
+Key path(const char* name, Field field) {
+  Key k = text(name, field);
+  k.is_path = true;
   return k;
 }
 
@@ -570,8 +592,9 @@ const std::vector<Section>& schema() {
                  .means("the spin-up stops early when max|du| / max|u| over a check falls below this"),
              real("average_time", between(0.0, 100.0), "s", SCENE_FIELD(lattice.average_time))
                  .means("frozen coupling: time over which the field is averaged after the spin-up"),
-             absent_means(std::string(), text("field_file", SCENE_FIELD(lattice.field_file)))
-                 .means("a saved gas field (an earlier run's gas_field.h5) used instead of the spin-up, frozen only; unset: solve"),
+             absent_means(std::string(), path("field_file", SCENE_FIELD(lattice.field_file)))
+                 .means("a saved gas field (an earlier run's gas_field.h5; relative to the folder of the file that sets "
+                        "it) used instead of the spin-up, frozen only; unset: solve"),
          }},
         {"geometry",
          {
@@ -651,7 +674,10 @@ const std::vector<Section>& schema() {
                    }});
     out.push_back({"output",
                    {
-                       text("dir", SCENE_FIELD(output_dir)).means("output folder (--out)"),
+                       absent_means(std::string(), path("dir", SCENE_FIELD(output_dir)))
+                           .means("output folder (--out), relative to the folder of the file that sets it; extends "
+                                  "does not pass it on; unset: spoutflow-out/NAME in the working folder, NAME the run "
+                                  "scene's file name without .toml"),
                        real("snapshot_interval", at_least(0.0), "s", SCENE_FIELD(snapshot_interval))
                            .means("time between HDF5 particle snapshots; 0: none (--snapshots)"),
                        integer("snapshot_particles", between(0.0, 4294967295.0), SCENE_FIELD(snapshot_particles))
@@ -960,7 +986,7 @@ class Loader {
     if (!v) report_.fail(at, dotted + " = " + show(n) + ": " + type_rule(key));
     if (const std::string why = violation(key, *v); !why.empty())
       report_.fail(at, dotted + " = " + show(n) + ": " + why);
-    key.store(scene_, *v);
+    key.store(scene_, key.is_path ? Value(scene_path(report_.where(at).file, std::get<std::string>(*v))) : *v);
     if (is_wall_table(table_of(dotted))) note_origin(key, dotted);
   }
 
@@ -1308,7 +1334,7 @@ toml::table read_tree(std::string_view text, const std::string& name, std::vecto
                         name + ")");
   const std::string rel = base_name->get();
   const std::string said = "extends = " + in_quotes(rel);
-  const std::filesystem::path base = (std::filesystem::path(name).parent_path() / rel).lexically_normal();
+  const std::filesystem::path base = scene_path(name, rel);
   const std::filesystem::path canonical = canonical_or_not(base);
 
   auto trail = [&names](const std::string& last) {
@@ -1336,6 +1362,9 @@ toml::table read_tree(std::string_view text, const std::string& name, std::vecto
   toml::table tree = read_tree(*base_text, base.string(), chain, names, report);
   chain.pop_back();
   names.pop_back();
+  // A base's output folder is the base's own: a variant that inherited it would write its results
+  // over the base's. Without a dir of its own, the variant gets the default, named after itself.
+  if (toml::table* output = tree["output"].as_table()) output->erase("dir");
 
   root.erase(it);
   merge_into(tree, std::move(root));
@@ -1352,6 +1381,8 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
   Scene scene;
   scene.source = source_name;
   Loader(scene, report).table(root, "");
+  // A default comes from no file: it is in the working folder, named after the scene run.
+  if (scene.output_dir.empty()) scene.output_dir = default_output_dir(source_name);
   check(scene, report);
   return scene;
 }
@@ -1424,7 +1455,7 @@ std::vector<SceneKeyDoc> scene_key_docs() {
         case Kind::real: d.type = "number"; d.range = each.empty() ? "any finite number" : each; break;
         case Kind::integer: d.type = "integer"; d.range = each; break;
         case Kind::choice: d.type = "choice"; d.range = choice_list(k); break;
-        case Kind::text: d.type = "string"; d.range = "non-empty"; break;
+        case Kind::text: d.type = k.is_path ? "path" : "string"; d.range = "non-empty"; break;
         case Kind::vec3: d.type = "3 numbers"; d.range = "each " + each; break;
         case Kind::reals:
           d.type = "1 to " + std::to_string(k.max_items) + " numbers";

@@ -141,7 +141,7 @@ struct Scene {
   StatisticsSpec statistics;
 
   // [output] (not part of the scene's state: may change at a restart)
-  std::string output_dir = "spoutflow-out";
+  std::string output_dir;                // parse_scene always sets it (default_output_dir); "" in a Scene made in code
   double snapshot_interval = 0.0;        // s between HDF5 particle snapshots; 0: none
   std::int64_t snapshot_particles = 0;   // particles per snapshot (the lowest ids); 0: all
   double checkpoint_interval = 0.0;      // s between checkpoints; 0: none on the way
@@ -151,10 +151,22 @@ struct Scene {
 };
 
 // Parses and validates a scene; throws SceneError. A top-level `extends = "base.toml"` (relative
-// to the file that has it) parses the base first and merges this file's tables on top of it.
-// parse_scene resolves such a path against the directory of source_name.
+// to the file that has it) parses the base first and merges this file's tables on top of it,
+// all but the base's output.dir. Every path key (output.dir, lattice.field_file) is stored as
+// scene_path() resolves it against the file that sets it; a scene that sets no output.dir gets
+// default_output_dir(source_name). parse_scene takes source_name as the file the text is from.
 Scene parse_scene(std::string_view toml_text, const std::string& source_name);
 Scene load_scene(const std::string& path);
+
+// A path as the scene file `file` means it: a relative one is relative to the file's folder, an
+// absolute one is itself. The result is lexically normal (no "a/../", no trailing '/'), not
+// canonical, so that messages show it as the user wrote it. With file = "" (the command line), a
+// relative path stays relative to the working folder.
+std::string scene_path(const std::string& file, const std::string& path);
+
+// The output folder of a scene that names none: spoutflow-out/<its file name without .toml>,
+// relative to the working folder (a default comes from no file, so from no file's folder).
+std::string default_output_dir(const std::string& scene_file);
 
 // Re-checks the cross-key constraints (after command-line overrides, for instance); throws SceneError.
 void validate_scene(const Scene& s);

@@ -590,6 +590,7 @@ std::string compare_csv(const std::vector<std::string>& models, const std::vecto
 }
 
 void prepare_output_dir(const std::string& dir) {
+  if (dir.empty()) throw IoError("no output folder given (output.dir, --out)");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw IoError(dir + ": cannot create the output folder: " + ec.message());

@@ -75,6 +75,10 @@ add_test(NAME docs.scene_keys COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DDOC=${PRO
 add_test(NAME cli.small_run COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-small -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_small_run.cmake)
 set_tests_properties(cli.small_run PROPERTIES FIXTURES_SETUP small_run_output)
+# Paths in a scene resolve against its file's folder.
+add_test(NAME cli.output_folder COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DANALYTIC=${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml
+         -DLATTICE=${_scenes}/wurster_small.toml -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli-output-folder
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_folder.cmake)
 
 # The Debian python3 (with python3-h5py, -numpy, -matplotlib from the bootstrap), ahead of any
 # pyenv or virtualenv python on PATH that lacks those modules.

@@ -61,7 +61,7 @@ TEST_CASE("scene keys: every key of the schema is documented with a meaning and 
     CHECK(s.sort_interval == Scene{}.sort_interval);
     CHECK(s.statistics.precision == Scene{}.statistics.precision);
     if (d.table == "output") {
-      CHECK(s.output_dir == Scene{}.output_dir);
+      CHECK(s.output_dir == "spoutflow-out/one");   // the default: named after the scene
       CHECK(s.snapshot_interval == Scene{}.snapshot_interval);
       CHECK(s.checkpoint == Scene{}.checkpoint);
     }
@@ -86,7 +86,7 @@ TEST_CASE("scene keys: the defaults are those of a default Scene (the README's m
   CHECK(default_of("walls.default", "e_n") == "0.9");
   CHECK(default_of("walls.default", "e_t") == "1");
   CHECK(default_of("walls.vessel", "model") == "\"fixed\"");
-  CHECK(default_of("output", "dir") == "\"spoutflow-out\"");
+  CHECK(default_of("output", "dir") == "unset");   // spoutflow-out/<scene name>: derived from the file
   // a derived value is "unset", not the -1 that stands for it in the Scene
   CHECK(default_of("gas", "gap_inflow") == "unset");
   CHECK(default_of("lattice", "field_file") == "unset");

@@ -243,7 +243,7 @@ TEST_CASE("an empty scene keeps the defaults of scene.hpp", "[scene]") {
   CHECK(s.region_z_min == 0.0);
   CHECK(s.region_z_max == 0.0);
   CHECK(s.walls[wall_vessel].e_n == d.walls[wall_vessel].e_n);
-  CHECK(s.output_dir == d.output_dir);
+  CHECK(s.output_dir == "spoutflow-out/empty");   // named after the scene, in the working folder
   CHECK(s.rest_speed == 0.01);   // m/s, README "Sustained contact"
   CHECK(s.total_steps() == 10000);
   CHECK_NOTHROW(validate_scene(d));
@@ -934,7 +934,7 @@ TEST_CASE("extends: a variant overrides keys of its base and keeps the rest", "[
   CHECK(s.seed == 6u);              // replaced
   CHECK(s.dt == Approx(2e-4));      // kept, same table
   CHECK(s.count == 50);             // kept, other table
-  CHECK(s.output_dir == "variant-out");
+  CHECK(s.output_dir == dir.path("variant-out"));   // beside the variant, which set it
   CHECK(s.walls[wall_vessel].e_n == Approx(0.8));  // deep merge of [walls.default]
   CHECK(s.walls[wall_vessel].e_t == Approx(0.6));
   CHECK(s.walls[wall_top].e_n == Approx(0.3));     // the base's named wall still overrides
@@ -957,6 +957,44 @@ TEST_CASE("extends: nested bases, paths relative to the file that names them", "
   CHECK(s.count == 10);
   CHECK(s.duration == Approx(2.0));
   CHECK(s.source == leaf);
+}
+
+TEST_CASE("paths in a scene are relative to the folder of the file that sets them", "[scene][paths]") {
+  const TempDir dir("paths");
+  const std::string scene = dir.write("runs/scene.toml",
+                                      "[lattice]\nfield_file = \"fields/../fields/gas.h5\"\n[output]\ndir = \"out/\"\n");
+  const Scene s = load_scene(scene);
+  CHECK(s.output_dir == dir.path("runs/out"));   // lexically normal, no trailing '/'
+  CHECK(s.lattice.field_file == dir.path("runs/fields/gas.h5"));
+  // Given relative, the scene's paths stay relative, to the same folder the scene is in.
+  const Scene r = parse_scene("[output]\ndir = \"../out\"\n[lattice]\nfield_file = \"gas.h5\"\n", "runs/a/scene.toml");
+  CHECK(r.output_dir == "runs/out");
+  CHECK(r.lattice.field_file == "runs/a/gas.h5");
+  // An absolute path is itself.
+  const Scene a = parse_scene("[output]\ndir = \"/data/run\"\n", "runs/scene.toml");
+  CHECK(a.output_dir == "/data/run");
+  // A key from a base resolves against the base's folder, where it was written.
+  dir.write("bases/base.toml", "[lattice]\nfield_file = \"gas.h5\"\n");
+  const std::string variant = dir.write("runs/variant.toml", "extends = \"../bases/base.toml\"\n");
+  CHECK(load_scene(variant).lattice.field_file == dir.path("bases/gas.h5"));
+  // The command line's paths are relative to the working folder.
+  CHECK(scene_path("", "out/") == "out");
+  CHECK(scene_path("", "./a/../b") == "b");
+}
+
+TEST_CASE("extends does not pass output.dir on: a variant writes into a folder of its own", "[scene][extends][paths]") {
+  const TempDir dir("extends-output");
+  dir.write("base.toml", "[output]\ndir = \"base-out\"\nsnapshot_interval = 0.5\n");
+  const std::string variant = dir.write("variant.toml", "extends = \"base.toml\"\n[run]\nseed = 2\n");
+  const Scene v = load_scene(variant);
+  CHECK(v.output_dir == "spoutflow-out/variant");   // the default, not base-out
+  CHECK(v.snapshot_interval == 0.5);                // the rest of [output] is passed on
+  CHECK(load_scene(dir.path("base.toml")).output_dir == dir.path("base-out"));
+  // Two levels down, the same: the middle scene's dir is its own.
+  dir.write("middle.toml", "extends = \"base.toml\"\n[output]\ndir = \"middle-out\"\n");
+  const std::string leaf = dir.write("leaf.toml", "extends = \"middle.toml\"\n");
+  CHECK(load_scene(leaf).output_dir == "spoutflow-out/leaf");
+  CHECK(default_output_dir("scenes/wurster_forder.toml") == "spoutflow-out/wurster_forder");
 }
 
 TEST_CASE("extends: errors name the file and line where the key is", "[scene][extends]") {
@@ -1025,7 +1063,7 @@ TEST_CASE("extends: missing bases, cycles, depth and bad values", "[scene][exten
              Contains("bad.toml:1:1: unknown key extend (did you mean \"extends\"?)"));
   const std::string to_dir = dir.write("to_dir.toml", "extends = \".\"\n");
   CHECK(load_error(to_dir) == to_dir + ":1:1: extends = \".\": cannot open scene file . (resolved to " +
-                                  std::filesystem::absolute(dir.path(".")).lexically_normal().string() +
+                                  std::filesystem::path(to_dir).parent_path().string() +   // the folder, no trailing '/'
                                   ", a directory)");
 }
 
@@ -1047,6 +1085,7 @@ TEST_CASE("every scene of the repository loads, and the variants have their laws
 
   const Scene flagship = load_scene((scenes / "wurster.toml").string());
   for (const WallSpec& w : flagship.walls) check_laws(w, preset_laws().at("fixed"));
+  CHECK(flagship.output_dir == "spoutflow-out/wurster");
 
   const std::vector<std::string> variants = {"grant-tabakoff", "forder",      "thornton-ning",
                                              "power-law",      "hard-sphere", "sommerfeld-huber"};
@@ -1055,7 +1094,7 @@ TEST_CASE("every scene of the repository loads, and the variants have their laws
     const std::string file = "wurster_" + preset + ".toml";
     REQUIRE(std::find(files.begin(), files.end(), file) != files.end());
     const Scene s = load_scene((scenes / file).string());
-    CHECK(s.output_dir == "spoutflow-out/" + preset);
+    CHECK(s.output_dir == "spoutflow-out/wurster_" + preset);   // its own, not the flagship's
     for (int w = 0; w < num_walls; ++w) {
       INFO("wall " << wall_name(w));
       CHECK(s.walls[w].model == preset);

@@ -124,7 +124,7 @@ def main(argv=None):
         description="Turn a spoutflow output folder (summary.json + CSV tables) into PNG plots: v_z profiles, "
         "v_z distributions, cycle- and residence-time histograms, per-wall impact histograms, the r-z "
         "concentration map and, when an HDF5 snapshot exists, an x-z side view of the particles.",
-        epilog="Example: python3 tools/plot_run.py spoutflow-out   (PNGs go to spoutflow-out/plots)",
+        epilog="Example: python3 tools/plot_run.py spoutflow-out/wurster   (PNGs go to spoutflow-out/wurster/plots)",
     )
     ap.add_argument("outdir", metavar="OUTDIR", help="output folder of `spoutflow run` (has summary.json)")
     ap.add_argument("--out", metavar="PLOTDIR", help="folder for the PNGs (default: OUTDIR/plots)")
