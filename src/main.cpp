@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "kokkos_session.hpp"
+#include "output_folder.hpp"
 #include "scene.hpp"
 #include "scene_keys.hpp"
 #include "scene_setup.hpp"
@@ -162,12 +163,26 @@ void refuse_ignored(const spoutflow::KokkosSession& kokkos) {
                          "the thread count: --threads N)");
 }
 
-// summary.json, impacts.csv, zones.csv and the statistics tables of one run, each written atomically.
-void write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
-  spoutflow::write_file_atomic(dir + "/summary.json", spoutflow::summary_json(r));
-  spoutflow::write_file_atomic(dir + "/impacts.csv", spoutflow::impacts_csv(r));
-  spoutflow::write_file_atomic(dir + "/zones.csv", spoutflow::zones_csv(r));
-  for (const auto& [name, text] : spoutflow::statistics_tables(r)) spoutflow::write_file_atomic(dir + "/" + name, text);
+// summary.json, impacts.csv, zones.csv and the statistics tables of one run, each written
+// atomically. Returns every file the run wrote into `dir`, these and the run's own.
+std::vector<std::string> write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
+  std::vector<std::string> written = r.output_files;
+  auto write = [&](const std::string& name, const std::string& text) {
+    spoutflow::write_file_atomic(dir + "/" + name, text);
+    written.push_back(name);
+  };
+  write("summary.json", spoutflow::summary_json(r));
+  write("impacts.csv", spoutflow::impacts_csv(r));
+  write("zones.csv", spoutflow::zones_csv(r));
+  for (const auto& [name, text] : spoutflow::statistics_tables(r)) write(name, text);
+  return written;
+}
+
+// Once every output of a run is written: the files of an earlier run in the folder that it did
+// not overwrite go (output_folder.hpp), and the user is told which.
+void remove_earlier_run(const std::string& dir, const std::vector<std::string>& written, std::int64_t kept_through_step) {
+  const std::vector<std::string> removed = spoutflow::remove_earlier_outputs(dir, written, kept_through_step);
+  if (!removed.empty()) std::cerr << "spoutflow: " << spoutflow::removed_note(dir, removed) << "\n";
 }
 
 int do_run(const std::string& program, const RunArgs& a, const std::vector<std::string>& kokkos_args) {
@@ -181,7 +196,7 @@ int do_run(const std::string& program, const RunArgs& a, const std::vector<std::
   opts.write_outputs = true;
   opts.restart_from = a.restart;
   const spoutflow::RunResult r = spoutflow::run_scene(s, opts);
-  write_run_outputs(s.output_dir, r);
+  remove_earlier_run(s.output_dir, write_run_outputs(s.output_dir, r), r.kept_through_step);
   const std::string path = s.output_dir + "/summary.json";
   if (!a.quiet) std::cerr << "\n";
   if (r.restart_step > 0)
@@ -228,7 +243,7 @@ int do_compare(const RunArgs& a, const std::vector<std::string>& models, const s
   for (std::size_t k = 0; k < scenes.size(); ++k) {
     if (!a.quiet) std::cerr << "[spoutflow] compare: " << models[k] << " (" << k + 1 << "/" << scenes.size() << ")\n";
     results.push_back(spoutflow::run_scene(scenes[k], opts));
-    write_run_outputs(scenes[k].output_dir, results.back());
+    remove_earlier_run(scenes[k].output_dir, write_run_outputs(scenes[k].output_dir, results.back()), 0);
   }
   const std::string table = spoutflow::compare_table(models, results);
   std::cout << table;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "injection.hpp"
+#include "output_folder.hpp"
 #include "particle_push.hpp"
 #include "scene.hpp"
 #include "scene_setup.hpp"
@@ -78,6 +79,40 @@ const char* wall_where(int w) {
   return "?";
 }
 
+// "`a`, `b` and `c`"
+std::string code_list(const std::vector<std::string>& items) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i == 0 ? "" : i + 1 == items.size() ? " and " : ", ") + code(items[i]);
+  return out;
+}
+
+// The path rule (scene.cpp's scene_path, default_output_dir) and the output folder's
+// (output_folder.hpp), with the path keys from the schema and the names the rule removes from
+// the code's own list.
+void paths(std::ostream& o) {
+  std::vector<std::string> path_keys;
+  for (const SceneKeyDoc& d : scene_key_docs())
+    if (d.type == "path") path_keys.push_back(d.table + "." + d.key);
+  o << "## Paths and the output folder\n\n"
+       "A relative path in a scene file (`extends` and the keys of type *path*, "
+    << code_list(path_keys)
+    << ") is relative to the folder of the file that sets it, so a scene means the same files from any working "
+       "folder; an absolute path is used as it is. Paths on the command line (the scene, `--out`, `--restart`) are "
+       "relative to the working folder. `output.dir` is the one key `extends` does not pass on: a scene writes "
+       "where it says itself, or, when it sets no `dir`, into `spoutflow-out/<its file name without .toml>` in the "
+       "working folder (`spoutflow run scenes/wurster_forder.toml` writes `spoutflow-out/wurster_forder`), never "
+       "into the folder of the scene it extends. `spoutflow compare` writes `compare.csv` there and one folder per "
+       "wall model below it.\n\n"
+       "A run into a folder that holds an earlier run's results writes its files over theirs and then, once all "
+       "of its own are written, removes the files with spoutflow's output names that it did not write, so that "
+       "the results of two runs never mix (a run that fails first leaves the earlier results as they were), and "
+       "says on stderr how many it removed and which. The names are "
+    << code_list(run_output_names()) << ". Files of any other name, `compare.csv` and folders other than `snapshots/` are never touched. A "
+       "restart (`--restart`) in the folder of its checkpoint continues that run: it keeps the checkpoint and the "
+       "snapshots up to the step it continues from, and removes only the later snapshots that it does not "
+       "write again.\n\n";
+}
+
 void preamble(std::ostream& o) {
   const PushParams<double> push{};
   const InjectionRegion injection{};
@@ -91,10 +126,11 @@ void preamble(std::ostream& o) {
        "a \"did you mean\"); a key left out takes its default, so an empty file is a valid scene. A default of "
        "*unset* means the value is derived from other keys (the meaning says how); a file cannot write it. "
        "Choices are the quoted words; the keys whose choices are \"off\" and \"on\" also take TOML `false` and "
-       "`true`. At the top level, `extends = \"base.toml\"` (relative to the file that says it) loads that scene "
-       "first and applies this file's tables on top of it. Rules between keys (warmup < simulated time, a "
-       "particle that fits the gap, ...) are checked after all keys are read; `spoutflow validate SCENE` runs "
-       "every check `spoutflow run` does before it starts.\n\n";
+       "`true`. At the top level, `extends = \"base.toml\"` loads that scene first and applies this file's tables "
+       "on top of it. Rules between keys (warmup < simulated time, a particle that fits the gap, ...) are checked "
+       "after all keys are read; `spoutflow validate SCENE` runs every check `spoutflow run` does before it "
+       "starts.\n\n";
+  paths(o);
 
   o << "## Terms in a run's output\n\n"
     << "- **free** (`spoutflow validate`: \"... % of the injection region is free\"): of "

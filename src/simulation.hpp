@@ -176,6 +176,9 @@ struct RunResult {
   std::int64_t restart_step = 0;        // step the run continued from (0: started fresh)
   std::int64_t snapshots = 0;           // particle snapshots written by this run
   std::string checkpoint;               // checkpoint written at the end ("" if none)
+  std::vector<std::string> output_files;   // files the run wrote into its output folder, relative to it
+  std::int64_t kept_through_step = 0;   // a restart in its checkpoint's folder: restart_step (the earlier
+                                        // part's snapshots up to it stay), else 0 (output_folder.hpp)
   GasReport gas_report;                 // the lattice's numbers, and gas u_z per zone
   SteadyStateResult steady;             // the time series and where its transient ends
 };

@@ -11,6 +11,7 @@
 
 #include "checkpoint.hpp"
 #include "lattice_gas.hpp"
+#include "output_folder.hpp"
 #include "particle_sort.hpp"
 #include "sdf_grid.hpp"
 #include "summary.hpp"
@@ -124,6 +125,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   const std::string state_text = scene_state_text(s);
   std::int64_t done = 0;            // last step done
   double earlier_seconds = 0.0;     // wall-clock of the earlier parts of a restarted run (information only)
+  std::vector<std::string> written;   // files written into the output folder, relative to it (output_folder.hpp)
   if (!opts.restart_from.empty()) {
     CheckpointReader in(opts.restart_from, state_text, SPOUTFLOW_VERSION);
     visit_state(in, p, st, series, done, earlier_seconds, lat);
@@ -147,6 +149,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
         const GasFrame f = lat->frame(0, 0.0);
         write_gas_frame(s.output_dir + "/gas_field.h5", f);
         write_file_atomic(s.output_dir + "/gas_field.xdmf", gas_xdmf({{0, 0.0, f.ux.size(), "gas_field.h5"}}, f));
+        written.insert(written.end(), {"gas_field.h5", "gas_field.xdmf"});
       }
     }
   }
@@ -158,8 +161,13 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   const std::int64_t snap_every = opts.write_outputs ? cadence(s.snapshot_interval) : 0;
   const std::int64_t ckpt_every = opts.write_outputs ? cadence(s.checkpoint_interval) : 0;
   const SpoutBed<double> bed_host(s.geometry);
+  // A restart in its checkpoint's folder continues the snapshots there (and re-indexes them,
+  // snapshots on or off); one into another folder starts a series of its own.
+  const std::int64_t kept_step =
+      opts.write_outputs && done > 0 && holds_checkpoint(s.output_dir, opts.restart_from) ? done : 0;
   std::optional<SnapshotSeries> snapshots;
-  if (snap_every > 0) snapshots.emplace(s.output_dir, done);
+  if (snap_every > 0 || (kept_step > 0 && SnapshotSeries::found_in(s.output_dir)))
+    snapshots.emplace(s.output_dir, kept_step);
   const std::string checkpoint_path = s.output_dir + "/checkpoint.h5";
   double total_seconds = earlier_seconds;
   auto write_checkpoint = [&](std::int64_t step) {
@@ -258,7 +266,11 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   if (opts.write_outputs && (s.checkpoint == CheckpointWhen::end || ckpt_every > 0)) {
     write_checkpoint(nsteps);
     res.checkpoint = checkpoint_path;
+    written.push_back("checkpoint.h5");
   }
+  if (snapshots) written.insert(written.end(), snapshots->written().begin(), snapshots->written().end());
+  res.output_files = std::move(written);
+  res.kept_through_step = kept_step;
   const std::int64_t steps_here = nsteps - first + 1;
 
   res.scene = s.source;

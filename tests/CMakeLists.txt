@@ -4,7 +4,8 @@ include(Catch)
 
 add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp test_impact_models.cpp
                test_wall_models_push.cpp test_io.cpp test_restart.cpp test_particle_sort.cpp test_sdf_grid.cpp test_statistics.cpp
-               test_lattice.cpp test_lattice_run.cpp test_steady_state.cpp test_lattice_walls.cpp test_scene_setup.cpp test_messages.cpp)
+               test_lattice.cpp test_lattice_run.cpp test_steady_state.cpp test_lattice_walls.cpp test_scene_setup.cpp test_messages.cpp
+               test_output_folder.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # test_io.cpp reads checkpoints with the HDF5 C API itself, independently of H5In.
@@ -75,7 +76,7 @@ add_test(NAME docs.scene_keys COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DDOC=${PRO
 add_test(NAME cli.small_run COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-small -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_small_run.cmake)
 set_tests_properties(cli.small_run PROPERTIES FIXTURES_SETUP small_run_output)
-# Paths in a scene resolve against its file's folder.
+# Paths in a scene resolve against its file's folder; an output folder holds one run's files only.
 add_test(NAME cli.output_folder COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DANALYTIC=${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml
          -DLATTICE=${_scenes}/wurster_small.toml -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli-output-folder
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_folder.cmake)
