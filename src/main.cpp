@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "kokkos_session.hpp"
+#include "output_folder.hpp"
 #include "scene.hpp"
 #include "scene_keys.hpp"
 #include "scene_setup.hpp"
@@ -61,7 +62,10 @@ void apply_overrides(spoutflow::Scene& s, RunArgs& a) {
   if (a.time) { s.duration = *a.time; s.steps = 0; }
   if (a.warmup) s.warmup = *a.warmup;
   if (a.seed) s.seed = *a.seed;
-  if (a.out) s.output_dir = *a.out;
+  if (a.out) {
+    if (a.out->empty()) throw CommandLineError("--out \"\": must name a folder");
+    s.output_dir = spoutflow::scene_path("", *a.out);   // the command line's paths: relative to the working folder
+  }
   if (a.snapshots) s.snapshot_interval = *a.snapshots;
   if (a.precision) s.precision = *a.precision == "float" ? spoutflow::Precision::float32 : spoutflow::Precision::float64;
   // The warm-up must end before the run does. The scene's, under a shorter --steps or --time (a
@@ -162,12 +166,26 @@ void refuse_ignored(const spoutflow::KokkosSession& kokkos) {
                          "the thread count: --threads N)");
 }
 
-// summary.json, impacts.csv, zones.csv and the statistics tables of one run, each written atomically.
-void write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
-  spoutflow::write_file_atomic(dir + "/summary.json", spoutflow::summary_json(r));
-  spoutflow::write_file_atomic(dir + "/impacts.csv", spoutflow::impacts_csv(r));
-  spoutflow::write_file_atomic(dir + "/zones.csv", spoutflow::zones_csv(r));
-  for (const auto& [name, text] : spoutflow::statistics_tables(r)) spoutflow::write_file_atomic(dir + "/" + name, text);
+// summary.json, impacts.csv, zones.csv and the statistics tables of one run, each written
+// atomically. Returns every file the run wrote into `dir`, these and the run's own.
+std::vector<std::string> write_run_outputs(const std::string& dir, const spoutflow::RunResult& r) {
+  std::vector<std::string> written = r.output_files;
+  auto write = [&](const std::string& name, const std::string& text) {
+    spoutflow::write_file_atomic(dir + "/" + name, text);
+    written.push_back(name);
+  };
+  write("summary.json", spoutflow::summary_json(r));
+  write("impacts.csv", spoutflow::impacts_csv(r));
+  write("zones.csv", spoutflow::zones_csv(r));
+  for (const auto& [name, text] : spoutflow::statistics_tables(r)) write(name, text);
+  return written;
+}
+
+// Once every output of a run is written: the files of an earlier run in the folder that it did
+// not overwrite go (output_folder.hpp), and the user is told which.
+void remove_earlier_run(const std::string& dir, const std::vector<std::string>& written, std::int64_t kept_through_step) {
+  const std::vector<std::string> removed = spoutflow::remove_earlier_outputs(dir, written, kept_through_step);
+  if (!removed.empty()) std::cerr << "spoutflow: " << spoutflow::removed_note(dir, removed) << "\n";
 }
 
 int do_run(const std::string& program, RunArgs a, const std::vector<std::string>& kokkos_args) {
@@ -181,7 +199,7 @@ int do_run(const std::string& program, RunArgs a, const std::vector<std::string>
   opts.write_outputs = true;
   opts.restart_from = a.restart;
   const spoutflow::RunResult r = spoutflow::run_scene(s, opts);
-  write_run_outputs(s.output_dir, r);
+  remove_earlier_run(s.output_dir, write_run_outputs(s.output_dir, r), r.kept_through_step);
   const std::string path = s.output_dir + "/summary.json";
   if (!a.quiet) std::cerr << "\n";
   if (r.restart_step > 0)
@@ -228,7 +246,7 @@ int do_compare(RunArgs a, const std::vector<std::string>& models, const std::vec
   for (std::size_t k = 0; k < scenes.size(); ++k) {
     if (!a.quiet) std::cerr << "[spoutflow] compare: " << models[k] << " (" << k + 1 << "/" << scenes.size() << ")\n";
     results.push_back(spoutflow::run_scene(scenes[k], opts));
-    write_run_outputs(scenes[k].output_dir, results.back());
+    remove_earlier_run(scenes[k].output_dir, write_run_outputs(scenes[k].output_dir, results.back()), 0);
   }
   const std::string table = spoutflow::compare_table(models, results);
   std::cout << table;
@@ -277,7 +295,7 @@ int main(int argc, char** argv) {
         ->check(seconds_option(true));
     sub->add_option("--threads", ra.threads, "host threads (OpenMP); default: OMP_NUM_THREADS or all cores")->check(CLI::Range(1, 4096));
     sub->add_option("--seed", ra.seed, "random seed (overrides run.seed)");
-    sub->add_option("--out,-o", ra.out, "output folder (overrides output.dir)");
+    sub->add_option("--out,-o", ra.out, "output folder, relative to the working folder (overrides output.dir)");
     sub->add_option("--precision", ra.precision, "float or double (overrides run.precision)")->check(CLI::IsMember({"float", "double"}));
     sub->add_option("--snapshots", ra.snapshots, "s between HDF5 particle snapshots, 0: none (overrides output.snapshot_interval)")
         ->check(seconds_option(true));
