@@ -50,6 +50,8 @@ wall_poisson_ratio = 0.29
 yield_pressure = 8e8
 [walls.vessel]
 model = "sommerfeld-huber"
+friction = 0.41
+tangential_restitution = 0.35
 roughness_ra = 2.5e-5
 roughness_rq = 1e-6
 roughness_rsm = 1e-5
@@ -60,6 +62,7 @@ roughness_rq = 1e-6
 roughness_rsm = 2e-4
 [walls.top]
 model = "sommerfeld-huber"
+e_t = 0.77
 roughness_ra = 0
 roughness_angle = 3.5
 [walls.distributor]
@@ -87,6 +90,13 @@ yield_velocity = 0.45
   CHECK(wall_model(s, wall_tube_outer).roughness_sigma == Approx(0.019997334).epsilon(1e-8));
   // top: no R_a, the angle in degrees: 3.5 x pi / 180 = 0.061086524 rad
   CHECK(wall_model(s, wall_top).roughness_sigma == Approx(0.061086524).epsilon(1e-8));
+  // the coefficients reach the model as given: mu, Walton's beta0, e_n, e_t (the defaults where unset)
+  const WallModel<double> v = wall_model(s, wall_vessel);
+  CHECK(v.friction == 0.41);
+  CHECK(v.beta0 == 0.35);
+  CHECK(wall_model(s, wall_top).e_t == 0.77);
+  CHECK(wall_model(s, wall_top).friction == 0.3);
+  CHECK(tn.e_n == 0.8);
   // smooth walls have no tilt
   CHECK(wall_model(s, wall_tube_inner).roughness_sigma == 0.0);
   // power law e = a v^-b with a unset: a = e_n = 0.7
@@ -99,6 +109,8 @@ yield_velocity = 0.45
   CHECK(f.wall[wall_tube_inner].yield_velocity == Approx(0.2138891f).epsilon(1e-6));
   CHECK(f.wall[wall_vessel].roughness_sigma == Approx(0.19739556f).epsilon(1e-6));
   CHECK(f.wall[wall_distributor].power_a == Approx(0.7f));
+  CHECK(f.wall[wall_vessel].friction == Approx(0.41f));
+  CHECK(f.wall[wall_vessel].beta0 == Approx(0.35f));
 }
 
 TEST_CASE("scene_lattice_setup: lattice dt divides the particle dt under the Mach limit, velocities scale by dt/dx",
