@@ -5,7 +5,7 @@ Applies the mutations of tools/mutations.txt one at a time: replaces one exact p
 one source file, rebuilds only what changed (cmake --build BUILD --target spoutflow_tests
 spoutflow), runs the tests that should catch the bug (a Catch2 test spec for
 BUILD/tests/spoutflow_tests and/or a ctest -R regex) under a time limit, restores the file byte
-for byte, and prints one row per mutation: killed, SURVIVED, build-broken, timeout or broken
+for byte, and prints one row per mutation: killed, survived, build-broken, timeout or broken
 (the catalogue entry's text does not occur exactly once). Exit status 1 if any mutation
 survived (or was broken/timed out), 0 if all were killed, 2 on a usage error.
 
@@ -77,14 +77,25 @@ class Restorer:
             self.path, self.data = None, None
 
 
+CHILD = [None]   # the process group running now, killed on a signal
+
+
 def run(cmd, timeout, log, env=None, cwd=ROOT):
+    """Runs cmd in its own process group; on timeout the whole group is killed (rc 124)."""
     t0 = time.monotonic()
+    p = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         start_new_session=True)
+    CHILD[0] = p
     try:
-        p = subprocess.run(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                           timeout=timeout, start_new_session=True)
-        out, rc = p.stdout.decode(errors="replace"), p.returncode
-    except subprocess.TimeoutExpired as ex:
-        out, rc = (ex.stdout or b"").decode(errors="replace"), 124
+        out, _ = p.communicate(timeout=timeout)
+        rc = p.returncode
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        out, _ = p.communicate()
+        rc = 124
+    finally:
+        CHILD[0] = None
+    out = out.decode(errors="replace")
     with open(log, "a", encoding="utf-8") as f:
         f.write(f"$ {' '.join(shlex.quote(c) for c in cmd)}\n{out}\n[rc {rc}, {time.monotonic() - t0:.1f} s]\n")
     return rc, out
@@ -92,7 +103,7 @@ def run(cmd, timeout, log, env=None, cwd=ROOT):
 
 def catch_failures(xml_text):
     try:
-        root = ET.fromstring(xml_text[xml_text.find("<?xml"):] if "<?xml" in xml_text else xml_text)
+        root = ET.fromstring(xml_text)
     except ET.ParseError:
         return None
     failed = []
@@ -124,19 +135,26 @@ def run_tests(e, args, log):
         return "survived", ""
     if e.get("catch"):
         exe = os.path.join(args.build, "tests", "spoutflow_tests")
-        cmd = [exe] + shlex.split(e["catch"]) + ["--reporter", "xml"]
+        xml = os.path.join(args.build, "mutate-catch.xml")
+        if os.path.exists(xml):
+            os.remove(xml)
+        cmd = [exe] + shlex.split(e["catch"]) + ["--reporter", "xml", "--out", xml]
         rc, out = run(cmd, max(1, deadline - time.monotonic()), log, env=test_env())
         if rc == 124:
             return "timeout", "spoutflow_tests " + e["catch"]
-        names = catch_failures(out)
-        if names is None and rc != 0:   # crashed mid-run: no complete XML
+        try:
+            with open(xml, encoding="utf-8", errors="replace") as f:
+                names = catch_failures(f.read())
+        except OSError:
+            names = None
+        if names is None:   # crashed mid-run: no complete XML
             failed.append(f"spoutflow_tests crashed (rc {rc}) in {e['catch']}")
         elif names:
             failed.extend(names)
+        elif "No test cases matched" in out or ("<TestCase" not in open(xml, errors="replace").read()):
+            return "broken", "the catch: spec matches no test"
         elif rc != 0:
             failed.append(f"spoutflow_tests rc {rc}")
-        elif "<TestCase" not in out:
-            return "broken", "the catch: spec matches no test"
     if e.get("ctest") and not failed:
         left = deadline - time.monotonic()
         if left <= 1:
@@ -200,6 +218,12 @@ def main():
         for e in entries:
             n = occurrences(e)
             state = "" if n == 1 else f"  [BROKEN: find text occurs {n} times]" if n >= 0 else "  [BROKEN: no such file]"
+            exe = os.path.join(args.build, "tests", "spoutflow_tests")
+            if e.get("catch") and os.access(exe, os.X_OK):
+                lst = subprocess.run([exe, "--list-test-names-only"] + shlex.split(e["catch"]), cwd=ROOT,
+                                     stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=test_env())
+                matched = [l for l in lst.stdout.decode(errors="replace").splitlines() if l.strip()]
+                state += f"  [catch: {len(matched)} test(s)]" if matched else "  [BROKEN: the catch: spec matches no test]"
             tests = " ".join(x for x in (e.get("catch", ""), ("ctest -R " + e["ctest"]) if e.get("ctest") else "") if x)
             print(f"{e['id']:28s} {e['file']}{state}\n    {e['bug']}\n    tests: {tests}")
         print(f"{len(entries)} mutations")
@@ -221,6 +245,11 @@ def main():
 
     def on_signal(signum, frame):
         restorer.restore()
+        if CHILD[0] is not None:
+            try:
+                os.killpg(CHILD[0].pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
         print(f"\nmutate: signal {signum}: source restored", file=sys.stderr)
         sys.exit(130)
 
