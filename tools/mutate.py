@@ -61,6 +61,10 @@ def parse_catalogue(path):
     return entries, errors
 
 
+class Interrupted(Exception):
+    pass
+
+
 class Restorer:
     """Keeps the original bytes of the file being mutated and puts them back on exit or signal."""
 
@@ -250,8 +254,8 @@ def main():
                 os.killpg(CHILD[0].pid, signal.SIGKILL)
             except ProcessLookupError:
                 pass
-        print(f"\nmutate: signal {signum}: source restored", file=sys.stderr)
-        sys.exit(130)
+        print(f"\nmutate: signal {signum}: source restored; the table below stops there", file=sys.stderr)
+        raise Interrupted()
 
     for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(s, on_signal)
@@ -269,7 +273,7 @@ def main():
                 return 2
         print("mutate: baseline: every selected entry's tests pass unmutated", flush=True)
 
-    rows = []
+    rows, interrupted = [], False
     try:
         for e in entries:
             t0 = time.monotonic()
@@ -296,13 +300,18 @@ def main():
             restorer.restore()
             rows.append((e["id"], outcome, tb, time.monotonic() - t0 - tb, why))
             print(f"  {e['id']}: {outcome} (build {tb:.0f} s, tests {rows[-1][3]:.0f} s) {why}", flush=True)
+    except Interrupted:
+        interrupted = True
     finally:
         restorer.restore()
     unclean = [f for f in sorted({e["file"] for e in entries})
                if subprocess.run(["git", "diff", "--quiet", "--", f], cwd=ROOT).returncode != 0]
-    if not args.no_final_rebuild:
+    if not args.no_final_rebuild and not interrupted:
         print("mutate: rebuilding the unmutated tree", flush=True)
-        build(args, log)
+        try:
+            build(args, log)
+        except Interrupted:
+            interrupted = True
 
     print(f"\n{'id':28s} {'outcome':13s} {'build s':>8s} {'tests s':>8s}  failed test / note")
     for r in rows:
@@ -312,9 +321,16 @@ def main():
     print(f"\nkilled {killed} of {len(counted)} run ({100.0 * killed / len(counted) if counted else 0:.0f} %); "
           f"survived {sum(r[1] == 'survived' for r in rows)}, timeout {sum(r[1] == 'timeout' for r in rows)}, "
           f"build-broken {sum(r[1] == 'build-broken' for r in rows)}, broken entries {sum(r[1] == 'broken' for r in rows)}")
+    if interrupted:
+        done = {r[0] for r in rows}
+        left = [e["id"] for e in entries if e["id"] not in done]
+        print(f"interrupted: not run: {', '.join(left)}" if left else "interrupted in the final rebuild")
+        print(f"mutate: {args.build} may hold objects of a mutated source: cmake --build rebuilds them (the sources are newer)")
     if unclean:
         print(f"mutate: ERROR: {', '.join(unclean)} differ from git after the run", file=sys.stderr)
         return 3
+    if interrupted:
+        return 130
     return 1 if any(r[1] != "killed" for r in rows) else 0
 
 
