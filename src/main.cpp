@@ -37,6 +37,7 @@ struct CommandLineError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A number for a message: 6 digits (150 steps of 5e-4 s are 0.075000000000000011 s exactly).
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -113,13 +114,6 @@ std::string exact(double v) {
   return buf;
 }
 
-// A simulated time for a message: 6 digits (150 steps of 5e-4 s are 0.075000000000000011 s exactly).
-std::string seconds(double t) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", t);
-  return buf;
-}
-
 // The command that continues a run from its checkpoint, to be run from the same folder as it
 // is printed: the program as it was invoked, the scene, every option that overrode a key of the
 // scene's state (a restart with another value is refused), the output options (so the restart
@@ -133,7 +127,7 @@ std::string restart_command(const std::string& program, const RunArgs& a, const 
   if (a.precision) c += " --precision " + *a.precision;
   if (a.out) c += " --out " + shell_word(*a.out);
   if (a.snapshots) c += " --snapshots " + exact(*a.snapshots);
-  return c + " --restart " + shell_word(checkpoint) + " --time " + seconds(2.0 * t_end);
+  return c + " --restart " + shell_word(checkpoint) + " --time " + number(2.0 * t_end);
 }
 
 // Seconds for an option, refused with a readable range (CLI::PositiveNumber would print the
@@ -203,7 +197,7 @@ int do_run(const std::string& program, RunArgs a, const std::vector<std::string>
   const std::string path = s.output_dir + "/summary.json";
   if (!a.quiet) std::cerr << "\n";
   if (r.restart_step > 0)
-    std::cout << "continued from step " << r.restart_step << " (t = " << seconds(double(r.restart_step) * s.dt)
+    std::cout << "continued from step " << r.restart_step << " (t = " << number(double(r.restart_step) * s.dt)
               << " s) of " << a.restart << "; this run: steps " << r.restart_step + 1 << " to " << r.steps << "\n";
   spoutflow::print_summary(r, std::cout);
   std::cout << "summary written to " << path << " (tables: impacts.csv, zones.csv";
@@ -214,7 +208,7 @@ int do_run(const std::string& program, RunArgs a, const std::vector<std::string>
               << "/snapshots (ParaView: open " << s.output_dir << "/particles.xdmf)\n";
   if (!r.checkpoint.empty())
     // The command on a line of its own, to be copied whole.
-    std::cout << "checkpoint: " << r.checkpoint << " (continue with any --time above " << seconds(r.simulated_time)
+    std::cout << "checkpoint: " << r.checkpoint << " (continue with any --time above " << number(r.simulated_time)
               << " s:)\n  " << restart_command(program, a, r.checkpoint, r.simulated_time) << "\n";
   if (r.errors > 0 || r.wall_violations > 0) {
     std::cerr << "spoutflow: numerical failure: " << r.errors << " particles became non-finite, " << r.wall_violations
