@@ -93,33 +93,29 @@ struct BatchMeans {
   double relative() const { return mean != 0.0 ? half_width / std::fabs(mean) : INFINITY; }
 };
 
-// The 95 % batch-means interval of the ratio mean sum(num) / sum(den) over observations
-// [first, num.size()); den = 1 everywhere gives the plain mean. A batch whose den sums to 0
-// (an empty zone) has mean 0.
-inline BatchMeans batch_means(const std::vector<double>& num, const std::vector<double>& den, std::size_t first,
-                              int max_batches = 30, int min_batches = 10) {
+// The 95 % batch-means interval of an estimate that batch(begin, end) computes from the
+// observations [begin, end), over the observations [first, size): the mean is batch() over all
+// the observations used (the last b * (n / b); the remainder is dropped from the front), the
+// interval comes from the b batches' values. Any estimate that is a function of sums over the
+// observations batches this way: a ratio of sums, a difference of two runs' ratios (paired
+// batch means, src/model_difference.hpp).
+template <class Batch>
+BatchMeans batch_means_of(std::size_t size, std::size_t first, const Batch& batch, int max_batches = 30,
+                          int min_batches = 10) {
   BatchMeans r;
-  const std::size_t n = first < num.size() ? num.size() - first : 0;
+  const std::size_t n = first < size ? size - first : 0;
   int b = max_batches;
   if (n < std::size_t(min_batches)) return r;
   if (std::size_t(b) > n) b = int(n);
   for (;;) {
     const std::size_t m = n / std::size_t(b);
-    const std::size_t start = num.size() - m * std::size_t(b);   // drop the remainder from the front
+    const std::size_t start = size - m * std::size_t(b);
     std::vector<double> z(std::size_t(b), 0.0);
-    double tn = 0.0, td = 0.0;
-    for (int j = 0; j < b; ++j) {
-      double sn = 0.0, sd = 0.0;
-      for (std::size_t i = 0; i < m; ++i) {
-        sn += num[start + std::size_t(j) * m + i];
-        sd += den[start + std::size_t(j) * m + i];
-      }
-      z[std::size_t(j)] = sd != 0.0 ? sn / sd : 0.0;
-      tn += sn;
-      td += sd;
-    }
     double zbar = 0.0;
-    for (double v : z) zbar += v;
+    for (int j = 0; j < b; ++j) {
+      z[std::size_t(j)] = batch(start + std::size_t(j) * m, start + std::size_t(j + 1) * m);
+      zbar += z[std::size_t(j)];
+    }
     zbar /= double(b);
     double ss = 0.0, cross = 0.0;
     for (int j = 0; j < b; ++j) {
@@ -128,7 +124,7 @@ inline BatchMeans batch_means(const std::vector<double>& num, const std::vector<
       if (j + 1 < b) cross += v * (z[std::size_t(j) + 1] - zbar);
     }
     r.valid = true;
-    r.mean = td != 0.0 ? tn / td : 0.0;
+    r.mean = batch(start, size);
     r.batches = b;
     r.used = m * std::size_t(b);
     r.lag1 = ss > 0.0 ? cross / ss : 0.0;
@@ -137,6 +133,27 @@ inline BatchMeans batch_means(const std::vector<double>& num, const std::vector<
     if (!r.correlated || b / 2 < min_batches) return r;
     b /= 2;
   }
+}
+
+// sum num / sum den over the observations [begin, end); 0 where den sums to 0 (an empty zone).
+inline double ratio_of_sums(const std::vector<double>& num, const std::vector<double>& den, std::size_t begin,
+                            std::size_t end) {
+  double sn = 0.0, sd = 0.0;
+  for (std::size_t i = begin; i < end; ++i) {
+    sn += num[i];
+    sd += den[i];
+  }
+  return sd != 0.0 ? sn / sd : 0.0;
+}
+
+// The 95 % batch-means interval of the ratio mean sum(num) / sum(den) over observations
+// [first, num.size()); den = 1 everywhere gives the plain mean. A batch whose den sums to 0
+// (an empty zone) has mean 0.
+inline BatchMeans batch_means(const std::vector<double>& num, const std::vector<double>& den, std::size_t first,
+                              int max_batches = 30, int min_batches = 10) {
+  return batch_means_of(
+      num.size(), first, [&](std::size_t b, std::size_t e) { return ratio_of_sums(num, den, b, e); }, max_batches,
+      min_batches);
 }
 
 }  // namespace spoutflow

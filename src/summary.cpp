@@ -12,6 +12,7 @@
 
 #include "atomic_file.hpp"
 #include "impact_statistics.hpp"
+#include "model_difference.hpp"
 #include "spout_bed.hpp"
 #include "zone_statistics.hpp"
 
@@ -555,24 +556,49 @@ double total_rate(const RunResult& r) {
 }
 }  // namespace
 
+namespace {
+// One zone's block of a compare row: mean, its 95 % interval, the difference from the first
+// model with its verdict (model_difference.hpp), median, e_n, e_t.
+std::string compare_zone_cells(const RunResult& r, const RunResult& first, bool is_first, int zone) {
+  const ZoneResult& z = r.zones[std::size_t(zone)];
+  const BatchMeans ci = zone_vz_interval(r.steady, zone);
+  char hw[16], vs[16], cell[96];
+  if (ci.valid) std::snprintf(hw, sizeof hw, "%6.4f", ci.half_width);
+  else std::snprintf(hw, sizeof hw, "%6s", "n/a");
+  if (is_first) {
+    std::snprintf(vs, sizeof vs, "%9s", "ref");
+  } else {
+    const ModelDifference d = zone_vz_difference(r.steady, first.steady, zone);
+    if (!d.d.valid) std::snprintf(vs, sizeof vs, "%9s", "n/a");
+    else std::snprintf(vs, sizeof vs, "%+8.4f%c", d.d.mean, d.d.correlated ? '?' : d.significant() ? '*' : ' ');
+  }
+  std::snprintf(cell, sizeof cell, "%+7.3f %s %s %+7.3f %5.3f %5.3f", z.mean_vz, hw, vs, z.median_vz, z.mean_e_n,
+                z.mean_e_t);
+  return cell;
+}
+}  // namespace
+
 std::string compare_table(const std::vector<std::string>& models, const std::vector<RunResult>& results) {
   std::ostringstream o;
-  char line[320];
-  std::snprintf(line, sizeof line, "\n%-17s | %-31s | %-31s | %11s | %11s\n", "", "draft tube", "annulus", "impacts", "");
+  char line[400];
+  std::snprintf(line, sizeof line, "\n%-17s | %-44s | %-44s | %11s |\n", "", "draft tube v_z", "annulus v_z", "impacts");
   o << line;
-  std::snprintf(line, sizeof line, "%-17s | %7s %7s %7s %7s | %7s %7s %7s %7s | %11s | %11s\n", "wall model", "mean", "median",
-                "e_n", "e_t", "mean", "median", "e_n", "e_t", "per p per s", "p-steps/s");
-  o << line << std::string(118, '-') << "\n";
+  std::snprintf(line, sizeof line, "%-17s | %7s %6s %9s %7s %5s %5s | %7s %6s %9s %7s %5s %5s | %11s | %9s\n", "wall model",
+                "mean", "+-95%", "vs first", "median", "e_n", "e_t", "mean", "+-95%", "vs first", "median", "e_n", "e_t",
+                "per p per s", "p-steps/s");
+  o << line << std::string(146, '-') << "\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const RunResult& r = results[k];
-    const ZoneResult& t = r.zones[zone_tube];
-    const ZoneResult& a = r.zones[zone_annulus];
-    std::snprintf(line, sizeof line, "%-17s | %+7.3f %+7.3f %7.3f %7.3f | %+7.3f %+7.3f %7.3f %7.3f | %11.4g | %11.3g\n",
-                  models[k].c_str(), t.mean_vz, t.median_vz, t.mean_e_n, t.mean_e_t, a.mean_vz, a.median_vz, a.mean_e_n,
-                  a.mean_e_t, total_rate(r), r.particle_steps_per_second);
+    std::snprintf(line, sizeof line, "%-17s | %s | %s | %11.4g | %9.3g\n", models[k].c_str(),
+                  compare_zone_cells(r, results[0], k == 0, zone_tube).c_str(),
+                  compare_zone_cells(r, results[0], k == 0, zone_annulus).c_str(), total_rate(r),
+                  r.particle_steps_per_second);
     o << line;
   }
-  o << "(vertical particle velocity in m/s; e_n, e_t: mean coefficients applied at impacts in the zone)\n";
+  o << "(v_z in m/s. +-95%: the batch-means 95 % interval of the mean over the measured window. vs first: the mean\n"
+       " minus the first model's, paired batch means over the same rows (same seed); * significant at 5 % (its\n"
+       " interval excludes 0), ? its batch means are still correlated, so the verdict is not to be trusted: run\n"
+       " longer; no mark: not significant. e_n, e_t: mean coefficients applied at impacts in the zone.)\n";
   return o.str();
 }
 
@@ -580,14 +606,26 @@ std::string compare_csv(const std::vector<std::string>& models, const std::vecto
   std::ostringstream o;
   o << "wall_model,tube_mean_vz_m_per_s,tube_median_vz_m_per_s,tube_std_vz_m_per_s,tube_mean_e_n,tube_mean_e_t,"
        "annulus_mean_vz_m_per_s,annulus_median_vz_m_per_s,annulus_std_vz_m_per_s,annulus_mean_e_n,annulus_mean_e_t,"
-       "impacts_per_particle_per_s,particle_steps_per_s\n";
+       "impacts_per_particle_per_s,particle_steps_per_s";
+  for (const char* z : {"tube", "annulus"})
+    o << "," << z << "_mean_vz_ci95_m_per_s," << z << "_mean_vz_batches," << z << "_diff_vs_first_m_per_s," << z
+      << "_diff_ci95_m_per_s," << z << "_diff_significant," << z << "_diff_correlated";
+  o << "\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const RunResult& r = results[k];
     const ZoneResult& t = r.zones[zone_tube];
     const ZoneResult& a = r.zones[zone_annulus];
     o << models[k] << "," << num(t.mean_vz) << "," << num(t.median_vz) << "," << num(t.std_vz) << "," << num(t.mean_e_n) << ","
       << num(t.mean_e_t) << "," << num(a.mean_vz) << "," << num(a.median_vz) << "," << num(a.std_vz) << "," << num(a.mean_e_n)
-      << "," << num(a.mean_e_t) << "," << num(total_rate(r)) << "," << num(r.particle_steps_per_second) << "\n";
+      << "," << num(a.mean_e_t) << "," << num(total_rate(r)) << "," << num(r.particle_steps_per_second);
+    for (int z : {int(zone_tube), int(zone_annulus)}) {
+      const BatchMeans ci = zone_vz_interval(r.steady, z);
+      o << "," << (ci.valid ? num(ci.half_width) : "") << "," << ci.batches;
+      const ModelDifference d = zone_vz_difference(r.steady, results[0].steady, z);
+      if (k == 0 || !d.d.valid) o << ",,,,";   // the reference row, or no interval (too short, unpaired)
+      else o << "," << num(d.d.mean) << "," << num(d.d.half_width) << "," << int(d.significant()) << "," << int(d.d.correlated);
+    }
+    o << "\n";
   }
   return o.str();
 }

@@ -2,7 +2,8 @@
 // on synthetic series with known answers: MSER-5 on an exponential transient into white noise
 // and on stationary noise, Student-t quantiles against the printed table, the coverage of the
 // batch-means interval on iid and AR(1) data; and, on runs of the analytic flagship, that it
-// circulates and that its time series adds up to the measured window's totals.
+// circulates and that its time series adds up to the measured window's totals; the paired
+// difference of two runs' zone means (src/model_difference.hpp) and compare's verdicts.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -10,11 +11,15 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
+#include "model_difference.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
 #include "steady_state.hpp"
+#include "summary.hpp"
 #include "zone_series.hpp"
 
 using namespace spoutflow;
@@ -242,4 +247,149 @@ TEST_CASE("the time series adds up to the measured window's totals", "[steady]")
   for (const SeriesRow& row : st.rows)
     if (row.t0 >= 0.2 - 1e-9) vz += row.vz_sum[zone_tube];
   CHECK(vz / double(count[zone_tube]) == Approx(r.zones[zone_tube].mean_vz).epsilon(1e-9));
+}
+
+namespace {
+// A run's steady-state rows from per-row tube means (1000 particle-samples a row), rows of 0.01 s
+// from t = 0, the measured window from `warmup`.
+SteadyStateResult rows_of(const std::vector<double>& tube_vz, double warmup) {
+  SteadyStateResult s;
+  s.row_interval = 0.01;
+  s.window_start = warmup;
+  s.complete_rows = tube_vz.size();
+  for (std::size_t k = 0; k < tube_vz.size(); ++k) {
+    SeriesRow r;
+    r.t0 = 0.01 * double(k);
+    r.t1 = 0.01 * double(k + 1);
+    r.count[zone_tube] = 1000;
+    r.vz_sum[zone_tube] = 1000.0 * tube_vz[k];
+    r.count[zone_annulus] = 500;
+    r.vz_sum[zone_annulus] = -100.0;   // -0.2 m/s in every row, in both runs
+    s.rows.push_back(r);
+  }
+  return s;
+}
+}  // namespace
+
+TEST_CASE("paired batch means of two runs' zone means: the interval by hand, and pairing removes shared noise",
+          "[steady][compare]") {
+  // 300 rows, measured from 0.5 s (row 50): 250 rows, 30 batches of 8, the first 10 dropped.
+  // Run b: strong noise x_k (AR(1), sd 1.05); run a: the same noise, shifted by 0.01 m/s, plus
+  // its own small noise e_k (sd 0.002): what the two runs of a comparison look like early on.
+  Normal n(77), m(78);
+  const std::vector<double> x = ar1(n, 300, 0.3, 2.5);
+  std::vector<double> va(300);
+  for (std::size_t k = 0; k < 300; ++k) va[k] = x[k] + 0.01 + 0.002 * m();
+  const SteadyStateResult a = rows_of(va, 0.5), b = rows_of(x, 0.5);
+  CHECK(first_measured_row(a) == 50);
+
+  const ModelDifference d = zone_vz_difference(a, b, zone_tube);
+  REQUIRE(d.d.valid);
+  CHECK(d.unpaired.empty());
+  // By hand: batch j is rows 60 + 8j .. 67 + 8j; every row has the same count, so a batch's
+  // difference of ratios is the mean of its rows' differences.
+  std::vector<double> z(30, 0.0);
+  double all = 0.0;
+  for (int j = 0; j < 30; ++j) {
+    for (int i = 0; i < 8; ++i) z[std::size_t(j)] += (va[std::size_t(60 + 8 * j + i)] - x[std::size_t(60 + 8 * j + i)]) / 8.0;
+    all += z[std::size_t(j)] / 30.0;
+  }
+  double ss = 0.0;
+  for (double v : z) ss += (v - all) * (v - all);
+  CHECK(d.d.batches == 30);
+  CHECK(d.d.mean == Approx(all).epsilon(1e-12));
+  CHECK(d.d.half_width == Approx(2.045 * std::sqrt(ss / 29.0 / 30.0)).epsilon(1e-3));   // t(29) = 2.045
+  CHECK(d.significant());
+  CHECK_FALSE(d.d.correlated);
+  // The same difference judged as if the runs were independent: their own intervals are hundreds
+  // of times wider than the paired one, and the shift would not be seen.
+  const BatchMeans ia = zone_vz_interval(a, zone_tube), ib = zone_vz_interval(b, zone_tube);
+  const double independent = std::sqrt(ia.half_width * ia.half_width + ib.half_width * ib.half_width);
+  CHECK(independent > 20.0 * d.d.half_width);
+  CHECK(independent > 0.01);
+  // A zone whose rows are identical in both runs: difference 0, width 0, not significant.
+  const ModelDifference same = zone_vz_difference(a, b, zone_annulus);
+  CHECK(same.d.mean == 0.0);
+  CHECK_FALSE(same.significant());
+}
+
+TEST_CASE("paired differences of runs that do not differ are significant in about 5 % of comparisons", "[steady][compare]") {
+  // 600 pairs of independent AR(1) runs with the same mean (and 600 with a 0.05 m/s shift): the
+  // verdict's false-positive rate, and the interval's coverage of the true shift, are 5 % and
+  // 95 % within binomial noise (sd 0.9 % for 600 trials).
+  int false_pos = 0, covered = 0;
+  const int reps = 600;
+  for (int rep = 0; rep < reps; ++rep) {
+    Normal na(9000 + std::uint64_t(rep)), nb(20000 + std::uint64_t(rep));
+    const std::vector<double> xa = ar1(na, 400, 0.5, 1.0), xb = ar1(nb, 400, 0.5, 1.0);
+    false_pos += zone_vz_difference(rows_of(xa, 1.0), rows_of(xb, 1.0), zone_tube).significant();
+    std::vector<double> shifted = xa;
+    for (double& v : shifted) v += 0.05;
+    const ModelDifference d = zone_vz_difference(rows_of(shifted, 1.0), rows_of(xb, 1.0), zone_tube);
+    covered += std::fabs(d.d.mean - 0.05) <= d.d.half_width;
+  }
+  CHECK(double(false_pos) / reps >= 0.025);
+  CHECK(double(false_pos) / reps <= 0.08);
+  CHECK(double(covered) / reps >= 0.92);
+  CHECK(double(covered) / reps <= 0.975);
+}
+
+TEST_CASE("runs with different rows are not paired, and compare prints and writes the verdicts", "[steady][compare]") {
+  std::vector<double> flat(300, 2.0), up(300, 2.0);
+  Normal n(5), own(6);
+  for (std::size_t k = 0; k < 300; ++k) {
+    const double e = 0.01 * n();
+    flat[k] += e;
+    up[k] += e + 0.1 + 0.001 * own();   // the same noise, 0.1 m/s faster: significant
+  }
+  const SteadyStateResult other_warmup = rows_of(flat, 0.7);
+  const ModelDifference u = zone_vz_difference(rows_of(up, 0.5), other_warmup, zone_tube);
+  CHECK_FALSE(u.d.valid);
+  CHECK_FALSE(u.significant());
+  CHECK(u.unpaired.find("different measured rows") != std::string::npos);
+
+  std::vector<RunResult> res(2);
+  res[0].steady = rows_of(flat, 0.5);
+  res[1].steady = rows_of(up, 0.5);
+  res[0].zones[zone_tube].mean_vz = 2.0;
+  res[1].zones[zone_tube].mean_vz = 2.1;
+  const std::string table = compare_table({"fixed", "walton"}, res);
+  INFO(table);
+  CHECK(table.find("fixed ") != std::string::npos);
+  CHECK(table.find("      ref") != std::string::npos);
+  const std::string walton_row = table.substr(table.find("walton"));
+  CHECK(walton_row.find("+0.1000*") != std::string::npos);   // tube: 0.1 +- 0.0001, significant
+  CHECK(walton_row.find("+0.0000 ") != std::string::npos);   // annulus: the same rows in both, no mark
+  const std::string csv = compare_csv({"fixed", "walton"}, res);
+  INFO(csv);
+  const auto lines = [&] {
+    std::vector<std::string> v;
+    std::istringstream is(csv);
+    for (std::string l; std::getline(is, l);) v.push_back(l);
+    return v;
+  }();
+  REQUIRE(lines.size() == 3);
+  const auto cells = [](const std::string& line) {
+    std::vector<std::string> v(1);
+    for (char c : line) {
+      if (c == ',') v.emplace_back();
+      else v.back() += c;
+    }
+    return v;
+  };
+  const std::vector<std::string> head = cells(lines[0]);
+  const auto field = [&](std::size_t row, const std::string& column) {
+    const std::vector<std::string> c = cells(lines[row]);
+    const auto at = std::find(head.begin(), head.end(), column);
+    REQUIRE(at != head.end());
+    REQUIRE(c.size() == head.size());
+    return c[std::size_t(at - head.begin())];
+  };
+  CHECK(std::stod(field(2, "tube_diff_vs_first_m_per_s")) == Approx(0.1).margin(5e-4));
+  CHECK(std::stod(field(2, "tube_diff_ci95_m_per_s")) < 5e-4);
+  CHECK(field(2, "tube_diff_significant") == "1");
+  CHECK(field(2, "annulus_diff_significant") == "0");
+  CHECK(field(1, "tube_diff_significant").empty());   // the reference row has no difference
+  CHECK(std::stod(field(1, "tube_mean_vz_ci95_m_per_s")) > 0.0);
+  CHECK(field(1, "tube_mean_vz_batches") == "30");
 }
