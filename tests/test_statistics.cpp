@@ -261,6 +261,16 @@ TEST_CASE("the life table on hand-countable bins: events, censoring, late entry,
   CHECK(s.survival[2] == Approx(0.75));
   CHECK(s.survival[3] == Approx(0.375));
   CHECK(s.median == Approx((2.0 + 0.25 / 0.375) * h));
+  // Censored and ending in the same bin: of 3 at risk in bin 1, 2 censored count half, so
+  // q = 1 / (3 - 1) = 1/2 (1/3 if censoring were ignored): S = 3/4, then 3/8; none left after.
+  cycle_survival({1, 1, 0, 0}, {0, 2, 0, 0}, {0, 0, 0, 0}, 4, h, s);
+  CHECK(s.survival == std::vector<double>{1.0, 0.75, 0.375});
+  CHECK(s.median == Approx((1.0 + 0.25 / 0.375) * h));
+  CHECK(s.horizon == Approx(2 * h));
+  // Entering late and ending in the same bin: 2 from age 0 and 2 late entries (half counted),
+  // 2 end in bin 0: q = 2 / (2 + 1) = 2/3 (1 if late entries were ignored).
+  cycle_survival({2, 0, 0, 0}, {0, 0, 0, 0}, {2, 0, 0, 0}, 2, h, s);
+  CHECK(s.survival[1] == Approx(1.0 / 3.0));
   // Two enter late, in bin 0 (half counted there), one ends in bin 1: q = 1 / 2.
   cycle_survival({0, 1, 0, 0, 0}, {0, 0, 0, 1, 0}, {2, 0, 0, 0, 0}, 0, h, s);
   CHECK(s.survival[1] == Approx(1.0));
