@@ -16,7 +16,7 @@ endif()
 enable_language(C)   # FindHDF5 probes its wrapper with a C file
 find_package(HDF5 REQUIRED COMPONENTS C)
 add_library(spoutflow_engine STATIC ${_spoutflow_scene_src} scene_setup.cpp simulation.cpp simulation_float.cpp simulation_double.cpp summary.cpp scene_keys.cpp
-            hdf5_file.cpp atomic_file.cpp snapshot.cpp checkpoint.cpp output_folder.cpp)
+            hdf5_file.cpp atomic_file.cpp snapshot.cpp checkpoint.cpp output_folder.cpp sweep.cpp)
 target_include_directories(spoutflow_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(spoutflow_engine SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(spoutflow_engine PUBLIC spoutflow_kernels tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES})

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "json_text.hpp"
 #include "kokkos_session.hpp"
 #include "output_folder.hpp"
 #include "scene.hpp"
@@ -23,6 +24,7 @@
 #include "scene_setup.hpp"
 #include "simulation.hpp"
 #include "summary.hpp"
+#include "sweep.hpp"
 
 #ifndef SPOUTFLOW_VERSION
 #define SPOUTFLOW_VERSION "unknown"
@@ -50,6 +52,7 @@ struct RunArgs {
   std::optional<double> time, warmup, snapshots;
   std::optional<std::uint64_t> seed;
   std::optional<std::string> out, precision;
+  std::vector<std::string> settings;   // --set KEY=VALUE (run, compare, validate)
   std::string restart;
   int threads = 0;
   bool quiet = false;
@@ -103,17 +106,6 @@ std::string shell_word(const std::string& w) {
   return out + "'";
 }
 
-// The shortest decimal that reads back as v, so a value given on the command line is repeated
-// as the user would have typed it (0.02, not 0.0200000000000000004).
-std::string exact(double v) {
-  char buf[40];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-
 // The command that continues a run from its checkpoint, to be run from the same folder as it
 // is printed: the program as it was invoked, the scene, every option that overrode a key of the
 // scene's state (a restart with another value is refused), the output options (so the restart
@@ -122,11 +114,12 @@ std::string exact(double v) {
 std::string restart_command(const std::string& program, const RunArgs& a, const std::string& checkpoint, double t_end) {
   std::string c = shell_word(program) + " run " + shell_word(a.scene);
   if (a.particles) c += " -n " + std::to_string(*a.particles);
-  if (a.warmup) c += " --warmup " + exact(*a.warmup);
+  if (a.warmup) c += " --warmup " + spoutflow::json::shortest(*a.warmup);
   if (a.seed) c += " --seed " + std::to_string(*a.seed);
   if (a.precision) c += " --precision " + *a.precision;
   if (a.out) c += " --out " + shell_word(*a.out);
-  if (a.snapshots) c += " --snapshots " + exact(*a.snapshots);
+  if (a.snapshots) c += " --snapshots " + spoutflow::json::shortest(*a.snapshots);
+  for (const std::string& setting : a.settings) c += " --set " + shell_word(setting);
   return c + " --restart " + shell_word(checkpoint) + " --time " + number(2.0 * t_end);
 }
 
@@ -183,7 +176,7 @@ void remove_earlier_run(const std::string& dir, const std::vector<std::string>& 
 }
 
 int do_run(const std::string& program, RunArgs a, const std::vector<std::string>& kokkos_args) {
-  spoutflow::Scene s = spoutflow::load_scene(a.scene);
+  spoutflow::Scene s = spoutflow::load_scene(a.scene, a.settings);
   apply_overrides(s, a);
   spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
   refuse_ignored(kokkos);   // before the output folder is touched
@@ -221,7 +214,7 @@ int do_run(const std::string& program, RunArgs a, const std::vector<std::string>
 // The same scene and seed with each wall model in turn (every wall gets the preset; the
 // parameters stay those of the scene), and a table of what each does to the velocities.
 int do_compare(RunArgs a, const std::vector<std::string>& models, const std::vector<std::string>& kokkos_args) {
-  spoutflow::Scene base = spoutflow::load_scene(a.scene);
+  spoutflow::Scene base = spoutflow::load_scene(a.scene, a.settings);
   apply_overrides(base, a);
   spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
   refuse_ignored(kokkos);
@@ -251,9 +244,78 @@ int do_compare(RunArgs a, const std::vector<std::string>& models, const std::vec
   return exit_ok;
 }
 
+// One member of a sweep: the scene with the command line's keys, then the member's, then the
+// run options; into its own folder below the sweep's. Snapshots only when --snapshots asks.
+spoutflow::Scene sweep_member_scene(const RunArgs& a, const std::vector<std::string>& member, const std::string& dir) {
+  std::vector<std::string> settings = a.settings;
+  settings.insert(settings.end(), member.begin(), member.end());
+  spoutflow::Scene s = spoutflow::load_scene(a.scene, settings);
+  RunArgs quiet_overrides = a;
+  apply_overrides(s, quiet_overrides);
+  s.output_dir = dir;
+  if (!a.snapshots) s.snapshot_interval = 0.0;
+  spoutflow::validate_scene(s);
+  return s;
+}
+
+// Every combination of the swept keys, member after member, each a full run in its folder;
+// then sweep.csv, sweep.json and a short table. Every member is loaded and checked before the
+// first one runs, so a bad value fails in seconds, not after hours. Members that change only
+// keys a frozen lattice gas does not depend on share the field the first member solved.
+int do_sweep(RunArgs a, const std::vector<std::string>& sets, const std::vector<std::string>& kokkos_args) {
+  std::vector<spoutflow::SweepAxis> axes;
+  for (const std::string& set : sets) {
+    axes.push_back(spoutflow::parse_sweep_axis(set));
+    for (std::size_t k = 0; k + 1 < axes.size(); ++k)
+      if (axes[k].key == axes.back().key) throw CommandLineError("--set " + set + ": " + axes[k].key + " is swept twice");
+  }
+  if (axes.empty()) throw CommandLineError("sweep: give at least one --set KEY=V1,V2,... (or KEY=LO:HI:N)");
+  const std::vector<std::vector<std::string>> members = spoutflow::sweep_members(axes);
+  if (members.size() > 10000)
+    throw CommandLineError("sweep: " + std::to_string(members.size()) + " members (the product of the value counts); at most 10000");
+  spoutflow::Scene base = spoutflow::load_scene(a.scene, a.settings);
+  apply_overrides(base, a);
+  std::vector<spoutflow::Scene> scenes;
+  std::vector<std::string> folders;
+  const int width = int(std::to_string(members.size() - 1).size());
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "member_%0*zu", width, k);
+    folders.push_back(name);
+    scenes.push_back(sweep_member_scene(a, members[k], base.output_dir + "/" + name));
+  }
+  spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
+  refuse_ignored(kokkos);
+  const bool share = spoutflow::sweep_keeps_gas(axes) && base.gas == spoutflow::GasKind::lattice &&
+                     base.lattice.coupling == spoutflow::Coupling::frozen && base.lattice.field_file.empty();
+  spoutflow::RunOptions opts;
+  opts.quiet = a.quiet;
+  opts.write_outputs = true;
+  std::vector<spoutflow::RunResult> results;
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    if (share && k > 0) scenes[k].lattice.field_file = scenes[0].output_dir + "/gas_field.h5";
+    if (!a.quiet) {
+      std::cerr << "[spoutflow] sweep: " << folders[k] << " (" << k + 1 << "/" << scenes.size() << "):";
+      for (const std::string& m : members[k]) std::cerr << " " << m;
+      std::cerr << (share && k > 0 ? "  (the gas field of " + folders[0] + ")" : "") << "\n";
+    }
+    spoutflow::prepare_output_dir(scenes[k].output_dir);
+    results.push_back(spoutflow::run_scene(scenes[k], opts));
+    remove_earlier_run(scenes[k].output_dir, write_run_outputs(scenes[k].output_dir, results.back()), 0);
+  }
+  std::cout << spoutflow::sweep_table(axes, members, results);
+  spoutflow::write_file_atomic(base.output_dir + "/sweep.csv", spoutflow::sweep_csv(axes, members, folders, results));
+  spoutflow::write_file_atomic(base.output_dir + "/sweep.json", spoutflow::sweep_json(axes, members, folders, results));
+  std::cout << "written: " << base.output_dir << "/sweep.csv, sweep.json and one folder per member"
+            << (share ? " (one gas field, solved by " + folders[0] + ")" : "") << "\n";
+  for (const auto& r : results)
+    if (r.errors > 0 || r.wall_violations > 0) return exit_numerics;
+  return exit_ok;
+}
+
 // The scene with the run options applied, through every check `run` makes before it starts.
 int do_validate(RunArgs a) {
-  spoutflow::Scene s = spoutflow::load_scene(a.scene);
+  spoutflow::Scene s = spoutflow::load_scene(a.scene, a.settings);
   apply_overrides(s, a);
   const double room = spoutflow::check_runnable(s);
   const double gib = double(spoutflow::particle_bytes(s)) / (1024.0 * 1024.0 * 1024.0);
@@ -295,16 +357,24 @@ int main(int argc, char** argv) {
         ->check(seconds_option(true));
     sub->add_flag("--quiet,-q", ra.quiet, "no progress line");
   };
+  auto add_settings = [&ra](CLI::App* sub) {
+    sub->add_option("--set", ra.settings,
+                    "KEY=VALUE: set a scene key (as `spoutflow keys` lists it, e.g. walls.vessel.e_n=0.7; VALUE in TOML, a "
+                    "bare word is a string); repeatable, applied after the file's keys")
+        ->expected(1)->take_all();
+  };
   CLI::App* run = app.add_subcommand(
       "run", "run a scene; writes <out>/summary.json, CSV tables (zones, impacts, profiles, cycle times, ...), "
              "checkpoint.h5 and any snapshots");
   add_run_options(run);
+  add_settings(run);
   run->add_option("--restart", ra.restart,
                   "continue from a checkpoint of the same scene and options (a restart may change only " +
                       spoutflow::restart_changeable_keys() + ")")
       ->check(CLI::ExistingFile);
   CLI::App* cmp = app.add_subcommand("compare", "run a scene once per wall-impact model and tabulate the velocities");
   add_run_options(cmp);
+  add_settings(cmp);
   std::vector<std::string> models = spoutflow::wall_model_presets();
   models.erase(std::remove(models.begin(), models.end(), std::string("polynomial")), models.end());
   cmp->add_option("--wall-models,-m", models, "comma-separated presets (default: all but polynomial)")
@@ -315,6 +385,20 @@ int main(int argc, char** argv) {
       "validate", "check a scene, with the run options applied, as `run` does before it starts (and report the memory "
                   "estimate), without running it");
   add_run_options(val);
+  add_settings(val);
+
+  std::vector<std::string> sweep_sets;
+  CLI::App* swp = app.add_subcommand(
+      "sweep", "run a scene once per combination of swept key values; writes <out>/sweep.csv, sweep.json and one "
+               "folder per member");
+  add_run_options(swp);
+  swp->add_option("--set", sweep_sets,
+                  "KEY=V1,V2,... or KEY=LO:HI:N (N evenly spaced values): a swept scene key (e.g. "
+                  "walls.tube_inner.e_n=0.5:0.9:5); repeatable, every combination runs (the last key fastest)")
+      ->required()
+      ->expected(1)->take_all();
+  swp->add_option("--fix", ra.settings, "KEY=VALUE: a scene key set for every member (as run --set); repeatable")
+      ->expected(1)->take_all();
 
   bool markdown = false;
   CLI::App* keys = app.add_subcommand(
@@ -344,7 +428,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? exit_ok : exit_input;
   }
   std::vector<std::string> kokkos_args;
-  for (const auto* sub : {&app, static_cast<CLI::App*>(run), cmp, val, keys}) {
+  for (const auto* sub : {&app, static_cast<CLI::App*>(run), cmp, val, swp, keys}) {
     for (const auto& extra : sub->remaining()) {
       // validate and keys start no Kokkos: a --kokkos-* flag would do nothing there.
       if (extra.rfind("--kokkos", 0) != 0 || val->parsed() || keys->parsed()) {
@@ -360,6 +444,7 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return do_run(argv[0], ra, kokkos_args);
     if (cmp->parsed()) return do_compare(ra, models, kokkos_args);
+    if (swp->parsed()) return do_sweep(ra, sweep_sets, kokkos_args);
     if (keys->parsed()) {
       std::cout << spoutflow::scene_keys_text(markdown);
       return exit_ok;

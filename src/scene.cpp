@@ -887,6 +887,9 @@ std::string violation(const Key& k, const Value& v) {
 std::string table_of(std::string_view dotted) { return std::string(dotted.substr(0, dotted.rfind('.'))); }
 std::string leaf_of(std::string_view dotted) { return std::string(dotted.substr(dotted.rfind('.') + 1)); }
 
+// The source name of the keys set on the command line (--set KEY=VALUE).
+constexpr const char* setting_source = "--set";
+
 struct Where {
   std::string file;
   toml::source_position at;
@@ -918,6 +921,7 @@ class Report {
   [[noreturn]] void fail(const std::optional<Where>& at, const std::string& text) const {
     std::string where = source_;
     if (at) where = at->file + ":" + std::to_string(at->at.line) + ":" + std::to_string(at->at.column);
+    if (at && at->file == setting_source) where = setting_source;   // one line each: no position to give
     throw SceneError(where + ": " + text);
   }
   [[noreturn]] void fail(const toml::source_region& r, const std::string& text) const { fail(where(r), text); }
@@ -1371,13 +1375,39 @@ toml::table read_tree(std::string_view text, const std::string& name, std::vecto
   return tree;
 }
 
+// One `--set KEY=VALUE` as a table (the dotted key nests: walls.vessel.e_n = 0.5), parsed with
+// the source "--set" (its folder: the working folder). A VALUE that is no TOML value is read as
+// a string, so that `--set walls.default.model=forder` needs no shell quoting.
+toml::table setting_table(const std::string& setting) {
+  const std::size_t eq = setting.find('=');
+  const std::string key = eq == std::string::npos ? "" : setting.substr(0, eq);
+  const std::string value = eq == std::string::npos ? "" : setting.substr(eq + 1);
+  const bool key_ok = !key.empty() && key.front() != '.' && key.back() != '.' && key.find("..") == std::string::npos &&
+                      std::all_of(key.begin(), key.end(), [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-' || c == '.'; });
+  if (!key_ok || value.empty())
+    throw SceneError(std::string(setting_source) + " " + setting +
+                     ": must be KEY=VALUE, KEY a scene key as `spoutflow keys` lists it (table.key) and VALUE a value");
+  try {
+    return toml::parse(key + " = " + value, std::string_view(setting_source));
+  } catch (const toml::parse_error&) {
+  }
+  std::string quoted = "\"";
+  for (const char c : value) quoted += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+  try {
+    return toml::parse(key + " = " + quoted + "\"", std::string_view(setting_source));
+  } catch (const toml::parse_error& e) {
+    throw SceneError(std::string(setting_source) + " " + setting + ": not a TOML value (" + std::string(e.description()) + ")");
+  }
+}
+
 }  // namespace
 
-Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
+Scene parse_scene(std::string_view toml_text, const std::string& source_name, const std::vector<std::string>& settings) {
   Report report(source_name);
   std::vector<std::filesystem::path> chain{canonical_or_not(source_name)};
   std::vector<std::string> names{source_name};
-  const toml::table root = read_tree(toml_text, source_name, chain, names, report);
+  toml::table root = read_tree(toml_text, source_name, chain, names, report);
+  for (const std::string& setting : settings) merge_into(root, setting_table(setting));
   Scene scene;
   scene.source = source_name;
   Loader(scene, report).table(root, "");
@@ -1387,11 +1417,11 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
   return scene;
 }
 
-Scene load_scene(const std::string& path) {
+Scene load_scene(const std::string& path, const std::vector<std::string>& settings) {
   std::string why, note;
   const std::optional<std::string> text = read_text(path, why, note);
   if (!text) throw SceneError(path + ": " + why + (note.empty() ? "" : " (" + note + ")"));
-  return parse_scene(*text, path);
+  return parse_scene(*text, path, settings);
 }
 
 void validate_scene(const Scene& s) { check(s, Report(s.source)); }

@@ -155,8 +155,12 @@ struct Scene {
 // all but the base's output.dir. Every path key (output.dir, lattice.field_file) is stored as
 // scene_path() resolves it against the file that sets it; a scene that sets no output.dir gets
 // default_output_dir(source_name). parse_scene takes source_name as the file the text is from.
-Scene parse_scene(std::string_view toml_text, const std::string& source_name);
-Scene load_scene(const std::string& path);
+// `settings` are keys set on the command line (`--set KEY=VALUE`, VALUE in TOML: 0.5, "forder",
+// [0, 0, 0.1]; a bare word is read as a string), merged over the file's keys last; a path they
+// set is relative to the working folder, and a message about them names `--set`.
+Scene parse_scene(std::string_view toml_text, const std::string& source_name,
+                  const std::vector<std::string>& settings = {});
+Scene load_scene(const std::string& path, const std::vector<std::string>& settings = {});
 
 // A path as the scene file `file` means it: a relative one is relative to the file's folder, an
 // absolute one is itself. The result is lexically normal (no "a/../", no trailing '/'), not

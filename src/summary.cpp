@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "atomic_file.hpp"
+#include "json_text.hpp"
 #include "impact_statistics.hpp"
 #include "model_difference.hpp"
 #include "spout_bed.hpp"
@@ -20,33 +21,8 @@ namespace spoutflow {
 
 namespace {
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
+using json::num;
+using json::quoted;
 
 std::string int_list(const std::vector<std::int64_t>& v) {
   std::string out = "[";

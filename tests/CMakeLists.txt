@@ -5,7 +5,7 @@ include(Catch)
 add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp test_impact_models.cpp
                test_wall_models_push.cpp test_io.cpp test_restart.cpp test_particle_sort.cpp test_sdf_grid.cpp test_statistics.cpp
                test_lattice.cpp test_lattice_run.cpp test_steady_state.cpp test_lattice_walls.cpp test_scene_setup.cpp test_messages.cpp
-               test_output_folder.cpp)
+               test_output_folder.cpp test_sweep.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # test_io.cpp reads checkpoints with the HDF5 C API itself, independently of H5In.
@@ -76,6 +76,10 @@ add_test(NAME docs.scene_keys COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DDOC=${PRO
 add_test(NAME cli.small_run COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-small -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_small_run.cmake)
 set_tests_properties(cli.small_run PROPERTIES FIXTURES_SETUP small_run_output)
+# A sweep's members share one solved gas field and give the tables of the same scene run alone.
+add_test(NAME cli.sweep COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-sweep -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.cmake)
+set_tests_properties(cli.sweep PROPERTIES FIXTURES_SETUP sweep_output)
 # Paths in a scene resolve against its file's folder; an output folder holds one run's files only.
 add_test(NAME cli.output_folder COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DANALYTIC=${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml
          -DLATTICE=${_scenes}/wurster_small.toml -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli-output-folder
@@ -94,6 +98,10 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py ${PROJECT_SOURCE_DIR}/tools/plot_run.py
                    ${CMAKE_CURRENT_BINARY_DIR}/cli-small/t2 ${CMAKE_CURRENT_BINARY_DIR}/plot-small)
   set_tests_properties(plot.small_run PROPERTIES FIXTURES_REQUIRED small_run_output SKIP_RETURN_CODE 77)
+  add_test(NAME plot.sweep
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py ${PROJECT_SOURCE_DIR}/tools/plot_run.py
+                   --sweep ${CMAKE_CURRENT_BINARY_DIR}/cli-sweep/sweep ${CMAKE_CURRENT_BINARY_DIR}/plot-sweep)
+  set_tests_properties(plot.sweep PROPERTIES FIXTURES_REQUIRED sweep_output SKIP_RETURN_CODE 77)
   # tools/plot_run.py as a user types it, with a python3 without the modules first on PATH (the
   # script falls back on /usr/bin/python3: registered where that is the interpreter found here)
   if(Python3_EXECUTABLE STREQUAL "/usr/bin/python3")

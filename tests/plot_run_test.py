@@ -5,6 +5,7 @@ that every PNG exists and is non-empty; then that a folder which is not a spoutf
 refused with exit code 2 and a message. Exit 77 (CTest: skipped) when numpy, matplotlib or h5py
 is missing.
   plot_run_test.py PLOT_SCRIPT RUN_OUTPUT WORK_DIR
+  plot_run_test.py PLOT_SCRIPT --sweep SWEEP_OUTPUT WORK_DIR   (a sweep's folder, made by cli.sweep: sweep_vz.png)
 """
 import os
 import shutil
@@ -19,6 +20,27 @@ try:
 except ImportError as e:
     print(f"skipped: {e} (apt-get install python3-numpy python3-matplotlib python3-h5py)")
     sys.exit(77)
+
+def check_png(p):
+    if not os.path.isfile(p) or os.path.getsize(p) < 1000:
+        sys.exit(f"{p}: missing or empty")
+    with open(p, "rb") as f:
+        if f.read(8) != b"\x89PNG\r\n\x1a\n":
+            sys.exit(f"{p}: not a PNG")
+
+
+if run_out == "--sweep":
+    sweep_out, work = sys.argv[3:5]
+    if not os.path.isfile(os.path.join(sweep_out, "sweep.json")):
+        sys.exit(f"no sweep.json in {sweep_out}: cli.sweep must run first")
+    r = subprocess.run([sys.executable, script, sweep_out, "--out", work], capture_output=True, text=True,
+                       env=dict(os.environ, MPLBACKEND="Agg"))
+    print(r.stdout, r.stderr)
+    if r.returncode != 0:
+        sys.exit(f"plot_run.py failed on the sweep with exit code {r.returncode}")
+    check_png(os.path.join(work, "sweep_vz.png"))
+    print("plots: sweep_vz.png")
+    sys.exit(0)
 
 if not os.path.isfile(os.path.join(run_out, "summary.json")):
     sys.exit(f"no summary.json in {run_out}: cli.small_run must run first")
@@ -51,12 +73,7 @@ if r.returncode != 0:
 expected = ["vz_profiles.png", "vz_distributions.png", "cycle_time.png", "residence_time.png", "impacts.png",
             "concentration.png", "snapshot_side_view.png"]
 for name in expected:
-    p = os.path.join(out, "plots", name)
-    if not os.path.isfile(p) or os.path.getsize(p) < 1000:
-        sys.exit(f"{p}: missing or empty")
-    with open(p, "rb") as f:
-        if f.read(8) != b"\x89PNG\r\n\x1a\n":
-            sys.exit(f"{p}: not a PNG")
+    check_png(os.path.join(out, "plots", name))
 # Not an output folder: exit code 2 and a message naming the folder.
 bad = subprocess.run([sys.executable, script, work], capture_output=True, text=True, env=env)
 if bad.returncode != 2 or "not a spoutflow output folder" not in bad.stderr:

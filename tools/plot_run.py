@@ -2,7 +2,7 @@
 """Plots of a spoutflow run: turns an output folder (summary.json and the CSV tables that
 `spoutflow run` writes) into PNG files.
 
-  python3 tools/plot_run.py OUTDIR [--out PLOTDIR] [--dpi N]
+  python3 tools/plot_run.py OUTDIR [--out PLOTDIR] [--dpi N]     (OUTDIR of spoutflow run or sweep)
 
 Writes into PLOTDIR (default OUTDIR/plots):
   vz_profiles.png          mean vertical velocity over height (draft tube, annulus) and over radius per height band
@@ -14,6 +14,10 @@ Writes into PLOTDIR (default OUTDIR/plots):
   concentration.png        time-averaged particle number per m^3 on the r-z grid
   snapshot_side_view.png   x-z side view of the last HDF5 snapshot (OUTDIR/snapshots/particles_NNNNNN.h5),
                            coloured by speed; skipped with a note when there is none
+
+The output folder of `spoutflow sweep` (sweep.json) gives instead:
+  sweep_vz.png             tube and annulus mean v_z with their 95 % intervals: lines over the swept key
+                           (one key), heat maps over the two keys (two), per member (more)
 
 Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib), and h5py
 (python3-h5py) for the snapshot view only. Runs headless (Agg backend). When the python3 that
@@ -118,6 +122,94 @@ def column(rows, name):
     return [r[name] for r in rows]
 
 
+def as_number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def plot_sweep(sweep, plt, np, save, source):
+    """sweep_vz.png from sweep.json: what each member's keys did to the tube and annulus v_z."""
+    keys, members = sweep.get("keys", []), sweep.get("members", [])
+    if not keys or not members:
+        fail(f"{source}: no keys or members")
+    zones = (("draft_tube", "draft tube"), ("annulus", "annulus"))
+
+    def vz(m, zone):
+        z = m["zones"][zone]
+        return z["mean_vz"], (z["mean_vz_ci95"] or 0.0)
+
+    if len(keys) == 2:
+        xs = list(dict.fromkeys(m["set"][keys[1]] for m in members))   # columns: the fastest key
+        ys = list(dict.fromkeys(m["set"][keys[0]] for m in members))
+        fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
+        for ax, (zone, label) in zip(axes, zones):
+            grid = np.full((len(ys), len(xs)), np.nan)
+            ci = np.full_like(grid, np.nan)
+            for m in members:
+                grid[ys.index(m["set"][keys[0]]), xs.index(m["set"][keys[1]])], \
+                    ci[ys.index(m["set"][keys[0]]), xs.index(m["set"][keys[1]])] = vz(m, zone)
+            im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
+            for (i, j), v in np.ndenumerate(grid):
+                if np.isfinite(v):
+                    ax.text(j, i, f"{v:+.3f}\n\u00b1{ci[i, j]:.3f}", ha="center", va="center", color="w", fontsize=8)
+            ax.set_xticks(range(len(xs)), xs)
+            ax.set_yticks(range(len(ys)), ys)
+            ax.set_xlabel(keys[1])
+            ax.set_ylabel(keys[0])
+            ax.set_title(f"{label}: mean v_z (m/s)")
+            fig.colorbar(im, ax=ax)
+    else:
+        fig, ax = plt.subplots(figsize=(8, 4.8))
+        one = len(keys) == 1
+        labels = [m["set"][keys[0]] if one else str(m["member"]) for m in members]
+        nums = [as_number(v) for v in labels]
+        x = nums if one and all(v is not None for v in nums) else list(range(len(members)))
+        for zone, label in zones:
+            means, errs = zip(*(vz(m, zone) for m in members))
+            ax.errorbar(x, means, yerr=errs, marker="o", capsize=3, label=label)
+        if x is not nums:
+            ax.set_xticks(x, labels)
+        ax.axhline(0.0, color="0.6", lw=0.8)
+        ax.set_xlabel(keys[0] if one else "member (" + ", ".join(keys) + ": sweep.csv)")
+        ax.set_ylabel("mean v_z (m/s), 95 % interval")
+        ax.legend()
+    fig.suptitle(f"spoutflow sweep: {len(members)} members")
+    fig.tight_layout()
+    save(fig, "sweep_vz.png")
+
+
+def plot_sweep_folder(sweep_path, args):
+    try:
+        with open(sweep_path) as f:
+            sweep = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{sweep_path}: not readable as JSON ({e})")
+    try:
+        import numpy as np
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        fail(f"needs numpy and matplotlib ({e}; this is {sys.executable})", code=3)
+    plotdir = args.out or os.path.join(args.outdir, "plots")
+    os.makedirs(plotdir, exist_ok=True)
+    written = []
+
+    def save(fig, name):
+        path = os.path.join(plotdir, name)
+        fig.savefig(path, dpi=args.dpi)
+        plt.close(fig)
+        written.append(path)
+
+    plot_sweep(sweep, plt, np, save, sweep_path)
+    for w in written:
+        print(w)
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(
         prog="plot_run.py",
@@ -137,6 +229,9 @@ def main(argv=None):
     summary_path = os.path.join(outdir, "summary.json")
     if not os.path.isdir(outdir):
         fail(f"{outdir}: no such folder")
+    sweep_path = os.path.join(outdir, "sweep.json")
+    if os.path.isfile(sweep_path) and not os.path.isfile(summary_path):
+        return plot_sweep_folder(sweep_path, args)
     if not os.path.isfile(summary_path):
         fail(f"{outdir}: not a spoutflow output folder (no summary.json; run `spoutflow run SCENE --out {outdir}` first)")
     try:
