@@ -275,6 +275,7 @@ int do_sweep(RunArgs a, const std::vector<std::string>& sets, const std::vector<
     throw CommandLineError("sweep: " + std::to_string(members.size()) + " members (the product of the value counts); at most 10000");
   spoutflow::Scene base = spoutflow::load_scene(a.scene, a.settings);
   apply_overrides(base, a);
+  const std::string dir = base.output_dir + "/sweep";   // beside a run's files, as compare's model folders are
   std::vector<spoutflow::Scene> scenes;
   std::vector<std::string> folders;
   const int width = int(std::to_string(members.size() - 1).size());
@@ -282,7 +283,7 @@ int do_sweep(RunArgs a, const std::vector<std::string>& sets, const std::vector<
     char name[32];
     std::snprintf(name, sizeof name, "member_%0*zu", width, k);
     folders.push_back(name);
-    scenes.push_back(sweep_member_scene(a, members[k], base.output_dir + "/" + name));
+    scenes.push_back(sweep_member_scene(a, members[k], dir + "/" + name));
   }
   spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
   refuse_ignored(kokkos);
@@ -304,9 +305,9 @@ int do_sweep(RunArgs a, const std::vector<std::string>& sets, const std::vector<
     remove_earlier_run(scenes[k].output_dir, write_run_outputs(scenes[k].output_dir, results.back()), 0);
   }
   std::cout << spoutflow::sweep_table(axes, members, results);
-  spoutflow::write_file_atomic(base.output_dir + "/sweep.csv", spoutflow::sweep_csv(axes, members, folders, results));
-  spoutflow::write_file_atomic(base.output_dir + "/sweep.json", spoutflow::sweep_json(axes, members, folders, results));
-  std::cout << "written: " << base.output_dir << "/sweep.csv, sweep.json and one folder per member"
+  spoutflow::write_file_atomic(dir + "/sweep.csv", spoutflow::sweep_csv(axes, members, folders, results));
+  spoutflow::write_file_atomic(dir + "/sweep.json", spoutflow::sweep_json(axes, members, folders, results));
+  std::cout << "written: " << dir << "/sweep.csv, sweep.json and one folder per member"
             << (share ? " (one gas field, solved by " + folders[0] + ")" : "") << "\n";
   for (const auto& r : results)
     if (r.errors > 0 || r.wall_violations > 0) return exit_numerics;
@@ -389,8 +390,8 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> sweep_sets;
   CLI::App* swp = app.add_subcommand(
-      "sweep", "run a scene once per combination of swept key values; writes <out>/sweep.csv, sweep.json and one "
-               "folder per member");
+      "sweep", "run a scene once per combination of swept key values; writes <out>/sweep/sweep.csv, sweep.json and "
+               "one folder per member");
   add_run_options(swp);
   swp->add_option("--set", sweep_sets,
                   "KEY=V1,V2,... or KEY=LO:HI:N (N evenly spaced values): a swept scene key (e.g. "

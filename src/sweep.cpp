@@ -209,7 +209,7 @@ std::string sweep_table(const std::vector<SweepAxis>& axes, const std::vector<st
     }
     const RunResult& r = results[k];
     const BatchMeans t = zone_vz_interval(r.steady, zone_tube), an = zone_vz_interval(r.steady, zone_annulus);
-    std::snprintf(cell, sizeof cell, " | %+8.4f %7.4f | %+8.4f %7.4f | %11.5g\n", r.zones[zone_tube].mean_vz, t.half_width,
+    std::snprintf(cell, sizeof cell, " | %+8.4f %7.4f | %+8.4f %7.4f | %11.1f\n", r.zones[zone_tube].mean_vz, t.half_width,
                   r.zones[zone_annulus].mean_vz, an.half_width, r.circulation.circulation_per_s);
     o << line << cell;
   }

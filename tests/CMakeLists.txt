@@ -100,7 +100,7 @@ if(Python3_FOUND)
   set_tests_properties(plot.small_run PROPERTIES FIXTURES_REQUIRED small_run_output SKIP_RETURN_CODE 77)
   add_test(NAME plot.sweep
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py ${PROJECT_SOURCE_DIR}/tools/plot_run.py
-                   --sweep ${CMAKE_CURRENT_BINARY_DIR}/cli-sweep/sweep ${CMAKE_CURRENT_BINARY_DIR}/plot-sweep)
+                   --sweep ${CMAKE_CURRENT_BINARY_DIR}/cli-sweep/sweep/sweep ${CMAKE_CURRENT_BINARY_DIR}/plot-sweep)
   set_tests_properties(plot.sweep PROPERTIES FIXTURES_REQUIRED sweep_output SKIP_RETURN_CODE 77)
   # tools/plot_run.py as a user types it, with a python3 without the modules first on PATH (the
   # script falls back on /usr/bin/python3: registered where that is the interpreter found here)

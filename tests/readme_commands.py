@@ -63,7 +63,7 @@ def scene_gas(path, depth=0):
 def small(argv):
     """The argument list of a README sh-block command, made to finish in seconds."""
     sub, args = argv[1], argv[2:]
-    if sub not in ("run", "compare"):
+    if sub not in ("run", "compare", "sweep"):
         return argv, ""
     scene = next(a for a in args if a.endswith(".toml"))
     if scene_gas(scene) == "lattice":

@@ -157,6 +157,18 @@ TEST_CASE("batch means of too short batches are flagged as correlated", "[steady
   CHECK_FALSE(batch_means(num, den, 11, 10, 10).valid);   // 9 rows for 10 batches
 }
 
+TEST_CASE("batch means sum in double: a mean near 1e6 to 1e-13, its interval by hand", "[steady]") {
+  // 300 values, 30 batches of 10: batch j is all 10^6 (j even) or all 10^6 + 0.001 (j odd). A
+  // float sum could not tell the two apart (its spacing at 10^6 is 0.0625).
+  std::vector<double> x;
+  for (int k = 0; k < 300; ++k) x.push_back(1e6 + 0.001 * ((k / 10) % 2));
+  const BatchMeans b = batch_means(x, std::vector<double>(x.size(), 1.0), 0);
+  REQUIRE(b.batches == 30);   // alternating batch means: lag-1 -1, not correlated
+  CHECK(b.mean == Approx(1e6 + 0.0005).epsilon(1e-13));
+  // s_b^2 = 30 (0.0005)^2 / 29; half-width t(29) s_b / sqrt(30) = 2.045 x 0.0005 / sqrt(29)
+  CHECK(b.half_width == Approx(2.045 * 0.0005 / std::sqrt(29.0)).epsilon(1e-6));
+}
+
 TEST_CASE("the series analysis finds a step's end and warns about a window that starts before it", "[steady]") {
   // 400 rows of 10 steps (dt 1e-3: 0.01 s): the tube's mean v_z falls from 4 to 2 m/s at row 100
   // (t = 1 s); noise 0.05 m/s; a measured window from t = 0.5 s.

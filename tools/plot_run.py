@@ -15,7 +15,7 @@ Writes into PLOTDIR (default OUTDIR/plots):
   snapshot_side_view.png   x-z side view of the last HDF5 snapshot (OUTDIR/snapshots/particles_NNNNNN.h5),
                            coloured by speed; skipped with a note when there is none
 
-The output folder of `spoutflow sweep` (sweep.json) gives instead:
+The sweep folder of `spoutflow sweep` (OUTDIR/sweep, with sweep.json) gives instead:
   sweep_vz.png             tube and annulus mean v_z with their 95 % intervals: lines over the swept key
                            (one key), heat maps over the two keys (two), per member (more)
 
