@@ -3,7 +3,7 @@
 #pragma once
 
 #ifdef SPOUTFLOW_HOST_ONLY
-// A host-only translation unit: src/scene.cpp in a CUDA build (see src/CMakeLists.txt). It runs
+// A host-only translation unit: src/scene/scene.cpp in a CUDA build (see src/CMakeLists.txt). It runs
 // no kernels, and toml++ 3.3 does not get through nvcc (cudafe++ loses a local alias inside a
 // generic lambda, marzer/tomlplusplus#213), so the host compiler builds it without Kokkos, whose
 // CUDA headers need nvcc. The device-callable headers it includes become plain inline host code

@@ -26,7 +26,7 @@
 //   the run's time series (ev::series_*); the tracking state runs from step 1, so a cycle that
 //   began during the warm-up and ends after it counts. Cycles longer than the measured time
 //   cannot complete in it (censoring): the mean of the cycles completed is low.
-//   The unbiased estimates (src/statistics_results.hpp) also use the cycles still open at the end
+//   The unbiased estimates (src/statistics/statistics_results.hpp) also use the cycles still open at the end
 //   (right-censored, ages from last_entry) and those open when the measured time began
 //   (left-truncated: record_open_cycles() bins their ages then into trunc_hist; they enter the
 //   risk set at that age, since the ones of that start that ended in the warm-up are not seen).
@@ -74,7 +74,7 @@ constexpr int passes = entries + 3;                  // tube passes completed (l
 constexpr int pass_steps = entries + 4;              // sum of their lengths in steps
 constexpr int exits_top = entries + 5;               // passes that left through the top (into the fountain)
 constexpr int exits_bottom = entries + 6;            // passes that fell back down into the gap (or annulus)
-// From step 1, the warm-up included, for the run's time series (src/zone_series.hpp):
+// From step 1, the warm-up included, for the run's time series (src/statistics/zone_series.hpp):
 constexpr int series_entries = entries + 7;          // entries into the tube from below
 constexpr int series_down = entries + 8;             // tube -> gap/annulus (down through the bottom plane)
 constexpr int size = entries + 9;

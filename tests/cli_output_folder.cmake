@@ -2,7 +2,7 @@
 # (output.dir, lattice.field_file) are relative to that file's folder from any working folder; a
 # scene that extends another does not write into the base's output folder; a run into a folder
 # removes the files of an earlier run that it did not overwrite, and nothing else; a restart keeps
-# the snapshots up to its step and removes only later ones (src/scene.cpp, src/output_folder.hpp).
+# the snapshots up to its step and removes only later ones (src/scene/scene.cpp, src/io/output_folder.hpp).
 # Invoked by CTest with -DCLI=... -DANALYTIC=<scenes/wurster_analytic.toml> -DLATTICE=<tests/scenes/wurster_small.toml>
 # -DWORK=<a scratch folder>.
 file(REMOVE_RECURSE ${WORK})

@@ -27,7 +27,7 @@ execute_process(COMMAND ${CLI} run ${SCENE} --particles 2001 --warmup 0.02 --qui
 if(NOT rc EQUAL 2 OR NOT err MATCHES "from another scene: particles.count = 2001 here, 2000 in the checkpoint")
   message(FATAL_ERROR "a restart under another scene was not refused as bad input (exit code 2) (${rc}):\n${out}\n${err}")
 endif()
-# The README's list of the keys a restart may change is the code's (src/scene.cpp, restart_changeable).
+# The README's list of the keys a restart may change is the code's (src/scene/scene.cpp, restart_changeable).
 if(NOT err MATCHES "a restart may change only ([^;]+);")
   message(FATAL_ERROR "the refusal does not list the keys a restart may change:\n${err}")
 endif()

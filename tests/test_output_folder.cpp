@@ -1,5 +1,5 @@
 // test_output_folder.cpp: which files of an output folder are a run's, and the removal of those
-// an earlier run left (src/output_folder.hpp): only spoutflow's names, only what the latest run
+// an earlier run left (src/io/output_folder.hpp): only spoutflow's names, only what the latest run
 // did not write, only later snapshots after a restart. tests/cli_output_folder.cmake runs the
 // same through the CLI.
 #include <catch2/catch.hpp>

@@ -1,9 +1,9 @@
-// test_steady_state.cpp: the steady-state analysis (src/steady_state.hpp, src/zone_series.hpp)
+// test_steady_state.cpp: the steady-state analysis (src/statistics/steady_state.hpp, src/statistics/zone_series.hpp)
 // on synthetic series with known answers: MSER-5 on an exponential transient into white noise
 // and on stationary noise, Student-t quantiles against the printed table, the coverage of the
 // batch-means interval on iid and AR(1) data; and, on runs of the analytic flagship, that it
 // circulates and that its time series adds up to the measured window's totals; the paired
-// difference of two runs' zone means (src/model_difference.hpp) and compare's verdicts.
+// difference of two runs' zone means (src/statistics/model_difference.hpp) and compare's verdicts.
 #include <catch2/catch.hpp>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
-// test_sweep.cpp: scene keys set on the command line (--set KEY=VALUE, src/scene.cpp) and the
-// sweep's grid (src/sweep.hpp): values, ranges, combinations, which sweeps keep the gas, and the
+// test_sweep.cpp: scene keys set on the command line (--set KEY=VALUE, src/scene/scene.cpp) and the
+// sweep's grid (src/cli/sweep.hpp): values, ranges, combinations, which sweeps keep the gas, and the
 // messages for bad input.
 #include <catch2/catch.hpp>
 
@@ -25,7 +25,7 @@ std::string refusal(const std::vector<std::string>& settings) {
 }
 }  // namespace
 
-TEST_CASE("--set merges a key over the file's, a bare word as a string, a path from the working folder", "[scene][sweep]") {
+TEST_CASE("keys set with --set merge over the file's: a bare word as a string, a path from the working folder", "[scene][sweep]") {
   const Scene plain = parse_scene(base_scene, "dir/base.toml");
   CHECK(plain.walls[wall_vessel].e_n == 0.8);
   CHECK(plain.output_dir == "dir/out");
@@ -40,7 +40,7 @@ TEST_CASE("--set merges a key over the file's, a bare word as a string, a path f
   CHECK(parse_scene(base_scene, "b.toml", {"walls.vessel.e_n=0.5", "walls.vessel.e_n=0.6"}).walls[wall_vessel].e_n == 0.6);
 }
 
-TEST_CASE("--set refuses what is no key, no value or out of range, naming --set", "[scene][sweep]") {
+TEST_CASE("keys set with --set: what is no key, no value or out of range is refused, naming --set", "[scene][sweep]") {
   CHECK(refusal({"walls.vessel.e_n=1.5"}) == "--set: walls.vessel.e_n = 1.5: must be >= 0 and <= 1");
   CHECK(refusal({"walls.vesel.e_n=0.5"}).find("--set: unknown table walls.vesel (did you mean \"vessel\"?)") == 0);
   CHECK(refusal({"e_n"}).find("--set e_n: must be KEY=VALUE") == 0);
@@ -70,7 +70,7 @@ TEST_CASE("sweep axes: lists, LO:HI:N ranges, combinations with the last key fas
   CHECK(s.walls[wall_top].e_t == 0.2);
 }
 
-TEST_CASE("sweep axes: bad ranges and lists are refused; which sweeps keep a frozen gas", "[sweep]") {
+TEST_CASE("sweep axes: bad ranges and lists are refused, and which sweeps keep a frozen gas", "[sweep]") {
   const auto message = [](const std::string& arg) {
     try {
       (void)parse_sweep_axis(arg);

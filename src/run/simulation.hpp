@@ -111,7 +111,7 @@ struct GasReport {
   double distributor_flow_specified = 0, distributor_flow_delivered = 0, distributor_scale = 1;
 };
 
-// One row of the run's time series (src/zone_series.hpp): [t0, t1) of simulated time.
+// One row of the run's time series (src/statistics/zone_series.hpp): [t0, t1) of simulated time.
 struct SeriesRow {
   double t0 = 0.0, t1 = 0.0;              // s
   std::int64_t samples = 0;               // sample instants in the row
@@ -121,7 +121,7 @@ struct SeriesRow {
 };
 
 // One series' steady-state numbers: its MSER-5 truncation point, and the 95 % batch-means
-// interval of its mean over the measured window (src/steady_state.hpp).
+// interval of its mean over the measured window (src/statistics/steady_state.hpp).
 struct SteadySeries {
   std::string name, label, unit;   // "tube_vz", "tube v_z", "m/s"
   bool mser = false;             // one of the series the transient's end is the maximum over

@@ -1,5 +1,5 @@
-// main.cpp: the `spoutflow` command line: run a scene, validate one, list the scene keys, print
-// the version.
+// main.cpp: the `spoutflow` command line: run a scene, compare wall models, sweep keys, validate a
+// scene, list the scene keys, print the version.
 // Exit codes: 0 success, 2 bad input (scene or command line), 3 numerical failure (particles
 // became non-finite or ended inside a wall), 4 I/O failure, 5 not enough memory.
 #include <CLI/CLI.hpp>
@@ -331,7 +331,7 @@ int do_validate(RunArgs a) {
 int main(int argc, char** argv) {
   CLI::App app{"spoutflow " SPOUTFLOW_VERSION
                ": Euler-Lagrange particles in a spout-fluid bed with a draft tube (Kokkos).\n"
-               "Kokkos options (--kokkos-...) and KOKKOS_* / OMP_* variables pass through to Kokkos (run, compare);\n"
+               "Kokkos options (--kokkos-...) and KOKKOS_* / OMP_* variables pass through to Kokkos (run, compare, sweep);\n"
                "a --kokkos-... flag this Kokkos does not know is refused."};
   app.set_version_flag("--version", std::string("spoutflow ") + SPOUTFLOW_VERSION + " (Kokkos " +
                                         std::to_string(KOKKOS_VERSION) + ")");

@@ -98,7 +98,7 @@ struct BatchMeans {
 // the observations used (the last b * (n / b); the remainder is dropped from the front), the
 // interval comes from the b batches' values. Any estimate that is a function of sums over the
 // observations batches this way: a ratio of sums, a difference of two runs' ratios (paired
-// batch means, src/model_difference.hpp).
+// batch means, src/statistics/model_difference.hpp).
 template <class Batch>
 BatchMeans batch_means_of(std::size_t size, std::size_t first, const Batch& batch, int max_batches = 30,
                           int min_batches = 10) {

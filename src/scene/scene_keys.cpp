@@ -119,7 +119,7 @@ void preamble(std::ostream& o) {
   o << "# Scene keys\n\n"
        "<!-- Generated: build/release/bin/spoutflow keys --markdown > docs/scene-keys.md -->\n"
        "This page is the output of `spoutflow keys --markdown`, built from the schema the scene loader checks "
-       "every file against (`src/scene.cpp`), with the defaults of a scene that does not set the key. The test "
+       "every file against (`src/scene/scene.cpp`), with the defaults of a scene that does not set the key. The test "
        "`docs.scene_keys` fails when it differs from what the binary prints; regenerate it with the command in "
        "the comment above.\n\n"
        "A scene is a TOML file. Values are SI (the unit column); a table or key not listed here is an error (with "

@@ -1,6 +1,6 @@
 // sweep.hpp: `spoutflow sweep`: the grid of scene-key values (--set KEY=V1,V2,... or
 // KEY=LO:HI:N), one member per combination, and the table of what each member gave (sweep.csv,
-// sweep.json). The members run one after the other (src/main.cpp); this file owns the grid and
+// sweep.json). The members run one after the other (src/cli/main.cpp); this file owns the grid and
 // the table.
 #pragma once
 #include <string>

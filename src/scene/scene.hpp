@@ -82,7 +82,7 @@ struct StatisticsSpec {
   double cycle_time_max = 10.0;     // s
   int residence_time_bins = 100;    // residence-time histogram over [0, residence_time_max), plus one open bin
   double residence_time_max = 1.0;  // s
-  double series_interval = 0.01;    // s per row of the time series (src/zone_series.hpp), from the first step
+  double series_interval = 0.01;    // s per row of the time series (src/statistics/zone_series.hpp), from the first step
   double precision = 0.05;          // relative 95 % half-width of the steady means asked for (a warning above it)
 };
 
@@ -184,7 +184,7 @@ std::string scene_state_text(const Scene& s);
 // and [output]". The list itself is in scene.cpp (restart_changeable), and only there.
 std::string restart_changeable_keys();
 
-// One scene key as `spoutflow keys` documents it (src/scene_keys.cpp formats them): built from the
+// One scene key as `spoutflow keys` documents it (src/scene/scene_keys.cpp formats them): built from the
 // schema the loader checks files against, the default read from a default-constructed Scene.
 struct SceneKeyDoc {
   std::string table;          // dotted TOML table: "run", "walls.vessel"

@@ -30,7 +30,7 @@ std::string int_list(const std::vector<std::int64_t>& v) {
   return out + "]";
 }
 
-// The steady-state analysis (src/zone_series.hpp) as a JSON object.
+// The steady-state analysis (src/statistics/zone_series.hpp) as a JSON object.
 std::string steady_state_json(const SteadyStateResult& st) {
   std::ostringstream o;
   o << "{\"method\": \"MSER-5 truncation (max over the series marked mser), 95 % batch-means intervals\", "
