@@ -1,4 +1,5 @@
-// json_text.hpp: numbers and strings as the JSON and CSV outputs write them (host side).
+// json_text.hpp: numbers and strings as the JSON and CSV outputs write them, and numbers read
+// back from command-line and CSV text (host side).
 #pragma once
 #include <cmath>
 #include <cstdio>
@@ -47,6 +48,13 @@ inline std::string shortest(double v) {
     if (std::strtod(buf, nullptr) == v) break;
   }
   return buf;
+}
+
+// A whole text as one finite number (strtod: "0.5", "-1e-3"); false for "", "0.5x", "inf", "nan".
+inline bool read_number(const std::string& text, double& v) {
+  char* end = nullptr;
+  v = std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size() && std::isfinite(v);
 }
 
 }  // namespace spoutflow::json

@@ -8,6 +8,7 @@
 // no position is known: in validate_scene, or when every key a rule involves kept its default.
 // FILE is the file the key is in: with `extends`, that may be a base file of the one loaded.
 #include "scene.hpp"
+#include "scene_settings.hpp"
 
 #include <toml++/toml.h>
 
@@ -1376,9 +1377,16 @@ toml::table read_tree(std::string_view text, const std::string& name, std::vecto
 }
 
 // One `--set KEY=VALUE` as a table (the dotted key nests: walls.vessel.e_n = 0.5), parsed with
-// the source "--set" (its folder: the working folder). A VALUE that is no TOML value is read as
-// a string, so that `--set walls.default.model=forder` needs no shell quoting.
+// the source "--set" (its folder: the working folder).
 toml::table setting_table(const std::string& setting) {
+  return toml::parse(setting_toml(setting), std::string_view(setting_source));
+}
+
+}  // namespace
+
+// A VALUE that is no TOML value is read as a string, so that `--set walls.default.model=forder`
+// needs no shell quoting.
+std::string setting_toml(const std::string& setting) {
   const std::size_t eq = setting.find('=');
   const std::string key = eq == std::string::npos ? "" : setting.substr(0, eq);
   const std::string value = eq == std::string::npos ? "" : setting.substr(eq + 1);
@@ -1388,19 +1396,20 @@ toml::table setting_table(const std::string& setting) {
     throw SceneError(std::string(setting_source) + " " + setting +
                      ": must be KEY=VALUE, KEY a scene key as `spoutflow keys` lists it (table.key) and VALUE a value");
   try {
-    return toml::parse(key + " = " + value, std::string_view(setting_source));
+    (void)toml::parse(key + " = " + value, std::string_view(setting_source));
+    return key + " = " + value;
   } catch (const toml::parse_error&) {
   }
   std::string quoted = "\"";
   for (const char c : value) quoted += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+  quoted += "\"";
   try {
-    return toml::parse(key + " = " + quoted + "\"", std::string_view(setting_source));
+    (void)toml::parse(key + " = " + quoted, std::string_view(setting_source));
+    return key + " = " + quoted;
   } catch (const toml::parse_error& e) {
     throw SceneError(std::string(setting_source) + " " + setting + ": not a TOML value (" + std::string(e.description()) + ")");
   }
 }
-
-}  // namespace
 
 Scene parse_scene(std::string_view toml_text, const std::string& source_name, const std::vector<std::string>& settings) {
   Report report(source_name);
