@@ -5,7 +5,7 @@ include(Catch)
 add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp test_impact_models.cpp
                test_wall_models_push.cpp test_io.cpp test_restart.cpp test_particle_sort.cpp test_sdf_grid.cpp test_statistics.cpp
                test_lattice.cpp test_lattice_run.cpp test_steady_state.cpp test_lattice_walls.cpp test_scene_setup.cpp test_messages.cpp
-               test_output_folder.cpp test_sweep.cpp)
+               test_output_folder.cpp test_sweep.cpp test_fit.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # test_io.cpp reads checkpoints with the HDF5 C API itself, independently of H5In.
@@ -116,6 +116,10 @@ if(Python3_FOUND)
   add_test(NAME cli.terminal_velocity
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_terminal_velocity.py ${_cli}
                    ${CMAKE_CURRENT_SOURCE_DIR}/scenes/terminal_core.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-terminal)
+  # `spoutflow fit` recovers the distributor's e_n from a synthetic measurement made with another seed
+  add_test(NAME cli.fit
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_fit.py ${_cli}
+                   ${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-fit)
   add_test(NAME cli.restart COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-restart -DPYTHON=${Python3_EXECUTABLE}
            -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf.py -DREADME=${PROJECT_SOURCE_DIR}/README.md

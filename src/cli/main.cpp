@@ -1,5 +1,5 @@
-// main.cpp: the `spoutflow` command line: run a scene, compare wall models, sweep keys, validate a
-// scene, list the scene keys, print the version.
+// main.cpp: the `spoutflow` command line: run a scene, compare wall models, sweep keys, fit keys to
+// measurements, validate a scene, list the scene keys, print the version.
 // Exit codes: 0 success, 2 bad input (scene or command line), 3 numerical failure (particles
 // became non-finite or ended inside a wall), 4 I/O failure, 5 not enough memory.
 #include <CLI/CLI.hpp>
@@ -25,6 +25,7 @@
 #include "simulation.hpp"
 #include "summary.hpp"
 #include "sweep.hpp"
+#include "fit_problem.hpp"
 
 #ifndef SPOUTFLOW_VERSION
 #define SPOUTFLOW_VERSION "unknown"
@@ -258,6 +259,14 @@ spoutflow::Scene sweep_member_scene(const RunArgs& a, const std::vector<std::str
   return s;
 }
 
+// A sweep member's or a fit run's options: outputs written, progress unless --quiet.
+spoutflow::RunOptions member_run_options(const RunArgs& a) {
+  spoutflow::RunOptions opts;
+  opts.quiet = a.quiet;
+  opts.write_outputs = true;
+  return opts;
+}
+
 // Every combination of the swept keys, member after member, each a full run in its folder;
 // then sweep.csv, sweep.json and a short table. Every member is loaded and checked before the
 // first one runs, so a bad value fails in seconds, not after hours. Members that change only
@@ -287,11 +296,8 @@ int do_sweep(RunArgs a, const std::vector<std::string>& sets, const std::vector<
   }
   spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
   refuse_ignored(kokkos);
-  const bool share = spoutflow::sweep_keeps_gas(axes) && base.gas == spoutflow::GasKind::lattice &&
-                     base.lattice.coupling == spoutflow::Coupling::frozen && base.lattice.field_file.empty();
-  spoutflow::RunOptions opts;
-  opts.quiet = a.quiet;
-  opts.write_outputs = true;
+  const bool share = spoutflow::sweep_shares_field(base, axes);
+  const spoutflow::RunOptions opts = member_run_options(a);
   std::vector<spoutflow::RunResult> results;
   for (std::size_t k = 0; k < scenes.size(); ++k) {
     if (share && k > 0) scenes[k].lattice.field_file = scenes[0].output_dir + "/gas_field.h5";
@@ -314,6 +320,104 @@ int do_sweep(RunArgs a, const std::vector<std::string>& sets, const std::vector<
   return exit_ok;
 }
 
+struct FitArgs {
+  std::vector<std::string> targets, profiles, free;
+  spoutflow::FitOptions options;
+};
+
+// The command line's options that shape a fit's runs, for the fitted scene's comment.
+std::string run_options_text(const RunArgs& a) {
+  std::string c;
+  if (a.particles) c += " -n " + std::to_string(*a.particles);
+  if (a.steps) c += " --steps " + std::to_string(*a.steps);
+  if (a.time) c += " --time " + spoutflow::json::shortest(*a.time);
+  if (a.warmup) c += " --warmup " + spoutflow::json::shortest(*a.warmup);
+  if (a.seed) c += " --seed " + std::to_string(*a.seed);
+  if (a.precision) c += " --precision " + *a.precision;
+  return c.empty() ? "the scene's own particles, duration and seed" : "runs with" + c;
+}
+
+// Free keys fitted to measured values (src/fit/calibration.hpp: a grid, then Gauss-Newton
+// refinements on response surfaces): each evaluation a full run with the free keys set, in
+// <out>/fit/run_k; then fit.csv, fit.json and fitted.toml. The bounds' corners are loaded and
+// checked before the first run; runs that change only keys a frozen lattice gas does not depend
+// on share the field the first run solved.
+int do_fit(RunArgs a, const FitArgs& f, const std::vector<std::string>& kokkos_args) {
+  std::vector<spoutflow::FitQuantity> quantities;
+  for (const std::string& t : f.targets) quantities.push_back(spoutflow::parse_fit_target(t));
+  for (const std::string& p : f.profiles)
+    for (const spoutflow::FitQuantity& q : spoutflow::read_fit_profile(p)) quantities.push_back(q);
+  std::vector<spoutflow::FreeParameter> free;
+  std::vector<spoutflow::SweepAxis> axes;   // the free keys, for sweep_keeps_gas
+  for (const std::string& arg : f.free) {
+    free.push_back(spoutflow::parse_free_parameter(arg));
+    for (const std::string& k : free.back().keys) {
+      for (const auto& ax : axes)
+        if (ax.key == k) throw CommandLineError("--free " + arg + ": " + k + " is free twice");
+      axes.push_back({k, {}});
+    }
+  }
+  std::vector<spoutflow::FitTarget> targets;
+  for (const auto& q : quantities) targets.push_back(q.target);
+  spoutflow::Scene base = spoutflow::load_scene(a.scene, a.settings);
+  apply_overrides(base, a);
+  const std::string dir = base.output_dir + "/fit";
+  std::vector<double> lo, hi;
+  for (const auto& p : free) { lo.push_back(p.lo); hi.push_back(p.hi); }
+  for (const bool upper : {false, true}) {
+    try {
+      sweep_member_scene(a, spoutflow::fit_settings(free, upper ? hi : lo), dir + "/check");
+    } catch (const spoutflow::SceneError& e) {
+      throw spoutflow::SceneError(std::string("--free, at every free value's ") + (upper ? "upper" : "lower") +
+                                  " bound: " + e.what());
+    }
+  }
+  spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
+  refuse_ignored(kokkos);
+  const bool share = spoutflow::sweep_shares_field(base, axes);
+  const spoutflow::RunOptions opts = member_run_options(a);
+  std::vector<std::string> folders;
+  std::string field;
+  bool failed = false;
+  auto evaluate = [&](const std::vector<std::vector<double>>& points, const std::string& stage) {
+    std::vector<spoutflow::FitEvaluation> out;
+    for (const auto& p : points) {
+      char name[32];
+      std::snprintf(name, sizeof name, "run_%03zu", folders.size());
+      const std::vector<std::string> set = spoutflow::fit_settings(free, p);
+      spoutflow::Scene s = sweep_member_scene(a, set, dir + "/" + name);
+      if (!field.empty()) s.lattice.field_file = field;
+      if (!a.quiet) {
+        std::cerr << "[spoutflow] fit: " << name << " (" << stage << "):";
+        for (const std::string& m : set) std::cerr << " " << m;
+        std::cerr << "\n";
+      }
+      spoutflow::prepare_output_dir(s.output_dir);
+      const spoutflow::RunResult r = spoutflow::run_scene(s, opts);
+      remove_earlier_run(s.output_dir, write_run_outputs(s.output_dir, r), 0);
+      if (share && field.empty()) field = s.output_dir + "/gas_field.h5";
+      failed = failed || r.errors > 0 || r.wall_violations > 0;
+      out.push_back(spoutflow::observe_fit_targets(r, quantities));
+      folders.push_back(name);
+    }
+    return out;
+  };
+  spoutflow::FitResult r;
+  try {
+    r = spoutflow::fit(targets, free, evaluate, f.options);
+  } catch (const std::invalid_argument& e) {
+    throw CommandLineError(e.what());
+  }
+  std::cout << spoutflow::fit_table(free, quantities, r);
+  spoutflow::write_file_atomic(dir + "/fit.csv", spoutflow::fit_csv(free, quantities, r, folders));
+  spoutflow::write_file_atomic(dir + "/fit.json", spoutflow::fit_json(free, quantities, r, folders));
+  const std::string fitted = dir + "/fitted.toml";
+  spoutflow::write_file_atomic(
+      fitted, spoutflow::fitted_scene_text(a.scene, fitted, a.settings, free, r, run_options_text(a)));
+  std::cout << "written: " << dir << "/fit.csv, fit.json and one folder per run; the fitted scene: " << fitted << "\n";
+  return failed ? exit_numerics : exit_ok;
+}
+
 // The scene with the run options applied, through every check `run` makes before it starts.
 int do_validate(RunArgs a) {
   spoutflow::Scene s = spoutflow::load_scene(a.scene, a.settings);
@@ -331,7 +435,7 @@ int do_validate(RunArgs a) {
 int main(int argc, char** argv) {
   CLI::App app{"spoutflow " SPOUTFLOW_VERSION
                ": Euler-Lagrange particles in a spout-fluid bed with a draft tube (Kokkos).\n"
-               "Kokkos options (--kokkos-...) and KOKKOS_* / OMP_* variables pass through to Kokkos (run, compare, sweep);\n"
+               "Kokkos options (--kokkos-...) and KOKKOS_* / OMP_* variables pass through to Kokkos (run, compare, sweep, fit);\n"
                "a --kokkos-... flag this Kokkos does not know is refused."};
   app.set_version_flag("--version", std::string("spoutflow ") + SPOUTFLOW_VERSION + " (Kokkos " +
                                         std::to_string(KOKKOS_VERSION) + ")");
@@ -401,6 +505,33 @@ int main(int argc, char** argv) {
   swp->add_option("--fix", ra.settings, "KEY=VALUE: a scene key set for every member (as run --set); repeatable")
       ->expected(1)->take_all();
 
+  FitArgs fit_args;
+  CLI::App* fitc = app.add_subcommand(
+      "fit", "find the values of free scene keys that best reproduce measured mean velocities (a grid, then "
+             "Gauss-Newton refinements); writes <out>/fit/fit.csv, fit.json, fitted.toml and one folder per run");
+  add_run_options(fitc);
+  fitc->add_option("--target", fit_args.targets,
+                   "ZONE.QUANTITY=VALUE+-SIGMA: a measured value (m/s), ZONE draft_tube, annulus, gap or fountain, "
+                   "QUANTITY mean_vz, median_vz or std_vz, SIGMA its standard uncertainty (e.g. annulus.mean_vz=-0.26+-0.02); "
+                   "repeatable")
+      ->expected(1)->take_all();
+  fitc->add_option("--profile", fit_args.profiles,
+                   "ZONE=FILE.csv: a measured v_z profile over height (ZONE draft_tube or annulus; columns z_m, "
+                   "mean_vz_m_per_s, sigma_m_per_s), one target per row; repeatable")
+      ->expected(1)->take_all();
+  fitc->add_option("--free", fit_args.free,
+                   "KEY[,KEY...][=LO:HI]: a free parameter that sets every key given (e.g. walls.vessel.e_n=0.3:0.95, or "
+                   "walls.tube_inner.e_n,walls.tube_outer.e_n for one value on both); LO:HI defaults to the key's range "
+                   "where that is closed; repeatable")
+      ->required()->expected(1)->take_all();
+  fitc->add_option("--grid", fit_args.options.grid, "grid points per free parameter (default 5, 4, 3 for 1, 2, 3+ parameters)")
+      ->check(CLI::Range(2, 50));
+  fitc->add_option("--refine", fit_args.options.refinements,
+                   "Gauss-Newton refinements after the grid, each 1 + 2 x (free parameters) runs (default 3)")
+      ->check(CLI::Range(0, 20));
+  fitc->add_option("--fix", ra.settings, "KEY=VALUE: a scene key set for every run (as run --set); repeatable")
+      ->expected(1)->take_all();
+
   bool markdown = false;
   CLI::App* keys = app.add_subcommand(
       "keys", "list every scene table and key: type, unit, allowed values, default, meaning");
@@ -429,7 +560,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? exit_ok : exit_input;
   }
   std::vector<std::string> kokkos_args;
-  for (const auto* sub : {&app, static_cast<CLI::App*>(run), cmp, val, swp, keys}) {
+  for (const auto* sub : {&app, static_cast<CLI::App*>(run), cmp, val, swp, fitc, keys}) {
     for (const auto& extra : sub->remaining()) {
       // validate and keys start no Kokkos: a --kokkos-* flag would do nothing there.
       if (extra.rfind("--kokkos", 0) != 0 || val->parsed() || keys->parsed()) {
@@ -446,6 +577,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return do_run(argv[0], ra, kokkos_args);
     if (cmp->parsed()) return do_compare(ra, models, kokkos_args);
     if (swp->parsed()) return do_sweep(ra, sweep_sets, kokkos_args);
+    if (fitc->parsed()) return do_fit(ra, fit_args, kokkos_args);
     if (keys->parsed()) {
       std::cout << spoutflow::scene_keys_text(markdown);
       return exit_ok;

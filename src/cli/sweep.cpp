@@ -19,13 +19,8 @@ namespace {
 
 using json::num;
 using json::quoted;
+using json::read_number;
 using json::shortest;
-
-bool read_number(const std::string& text, double& v) {
-  char* end = nullptr;
-  v = std::strtod(text.c_str(), &end);
-  return !text.empty() && end == text.c_str() + text.size() && std::isfinite(v);
-}
 
 // V1,V2,...: split at the commas outside [] and quotes.
 std::vector<std::string> split_values(const std::string& list) {
@@ -106,6 +101,11 @@ bool sweep_keeps_gas(const std::vector<SweepAxis>& axes) {
     if (!kept) return false;
   }
   return true;
+}
+
+bool sweep_shares_field(const Scene& base, const std::vector<SweepAxis>& axes) {
+  return sweep_keeps_gas(axes) && base.gas == GasKind::lattice && base.lattice.coupling == Coupling::frozen &&
+         base.lattice.field_file.empty();
 }
 
 std::string member_value(const std::vector<std::string>& member, const std::string& key) {

@@ -29,6 +29,10 @@ std::vector<std::vector<std::string>> sweep_members(const std::vector<SweepAxis>
 // run.warmup, run.duration, run.steps, run.sample_interval).
 bool sweep_keeps_gas(const std::vector<SweepAxis>& axes);
 
+// Whether runs of `base` that differ in these keys should share the field the first one solves:
+// the keys keep the gas, and `base` solves a frozen lattice itself (no lattice.field_file).
+bool sweep_shares_field(const Scene& base, const std::vector<SweepAxis>& axes);
+
 // The value of `key` in a member's settings.
 std::string member_value(const std::vector<std::string>& member, const std::string& key);
 
