@@ -120,6 +120,11 @@ if(Python3_FOUND)
   add_test(NAME cli.fit
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_fit.py ${_cli}
                    ${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-fit)
+  # the wall-model study's script end to end on the analytic scene, tiny (runs, tables, every figure)
+  add_test(NAME study.wall_models_smoke
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/studies/wall_models/run_study.py all --cli ${_cli}
+                   --scene ${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml -n 300 --time 1.5 --warmup 0.75 --threads 1
+                   --force --out ${CMAKE_CURRENT_BINARY_DIR}/study-smoke)
   add_test(NAME cli.restart COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-restart -DPYTHON=${Python3_EXECUTABLE}
            -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf.py -DREADME=${PROJECT_SOURCE_DIR}/README.md
