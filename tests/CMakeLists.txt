@@ -60,7 +60,7 @@ add_test(NAME cli.warmup_flag COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=run|
 add_test(NAME cli.time_negative COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=run|${_flagship}|--time|-1
          -DRC=2 "-DMATCH=--time: -1: must be a number of seconds > 0" -P ${_expect})
 add_test(NAME cli.unknown_subcommand COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=frobnicate|${_flagship}
-         -DRC=2 "-DMATCH=unknown subcommand 'frobnicate': the subcommands are run, compare, validate, sweep, keys" -P ${_expect})
+         -DRC=2 "-DMATCH=unknown subcommand 'frobnicate': the subcommands are run, compare, validate, sweep, fit, keys" -P ${_expect})
 # A --kokkos-* flag this Kokkos does not take is refused before the output folder is made; one it takes runs.
 add_test(NAME cli.kokkos_unknown_flag COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
          -DARGS=run|${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml|-n|10|--steps|2|-q|--out|${CMAKE_CURRENT_BINARY_DIR}/cli-kokkos-bad|--kokkos-bogus=1

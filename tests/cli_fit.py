@@ -15,7 +15,10 @@ import shutil
 import subprocess
 import sys
 
-T975 = {14: 2.145, 15: 2.131, 29: 2.045}   # Student's t, two-sided 95 %, for the batch counts a run uses
+# Student's t, two-sided 95 %, by degrees of freedom (batches - 1; a run uses 10 to 30 batches)
+T975 = {9: 2.262, 10: 2.228, 11: 2.201, 12: 2.179, 13: 2.160, 14: 2.145, 15: 2.131, 16: 2.120, 17: 2.110,
+        18: 2.101, 19: 2.093, 20: 2.086, 21: 2.080, 22: 2.074, 23: 2.069, 24: 2.064, 25: 2.060, 26: 2.056,
+        27: 2.052, 28: 2.048, 29: 2.045}
 
 
 def run(args, expect=0):
@@ -34,10 +37,10 @@ def main():
     with open(f"{work}/target/summary.json") as f:
         s = json.load(f)
     series = s["steady_state"]["series"]["annulus_vz"]
-    if not series["interval_valid"] or series["batches"] not in T975:
+    if not series["interval_valid"] or series["batches"] - 1 not in T975:
         sys.exit(f"cli_fit: the target run has no usable interval: {series}")
     measured = s["zones"]["annulus"]["mean_vz_m_per_s"]
-    sigma = series["half_width_95"] / T975[series["batches"]]
+    sigma = series["half_width_95"] / T975[series["batches"] - 1]
     target = f"annulus.mean_vz={measured!r}+-{sigma!r}"
 
     fit = run([cli, "fit", *common, "--seed", "11", "--target", target, "--free", "walls.distributor.e_n=0.3:0.9",

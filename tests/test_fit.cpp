@@ -218,15 +218,15 @@ TEST_CASE("a measured profile is read as targets and compared with the run's pro
   p.height_bins = 4;
   p.height_count = {1, 1, 1, 1, 5, 0, 5, 5};
   p.height_mean_vz = {9, 9, 9, 9, -0.1, 0.0, -0.5, -0.7};
-  run.zones[zone_annulus].mean_vz = -0.4;
+  run.zones[zone_annulus].mean_vz = -0.9;   // not the profile's value: a profile point must not read it
   FitQuantity at = parse_fit_target("annulus.mean_vz=-0.3+-0.02");
   at.kind = FitQuantity::profile_vz;
   at.z = 0.2;
   at.where = "f.csv:2";
-  const FitQuantity mean = parse_fit_target("annulus.mean_vz=-0.4+-0.1");
+  const FitQuantity mean = parse_fit_target("annulus.mean_vz=-0.9+-0.1");
   const FitEvaluation e = observe_fit_targets(run, {at, mean});
   CHECK(e.model[0] == Approx(-0.1 + (-0.5 + 0.1) * (0.2 - 0.05) / (0.25 - 0.05)).epsilon(1e-12));
-  CHECK(e.model[1] == -0.4);
+  CHECK(e.model[1] == -0.9);
   CHECK(e.model_se[1] == 0.0);   // no time series: no interval
   at.z = 0.45;
   CHECK_THAT(scene_refusal([&] { observe_fit_targets(run, {at}); }), Catch::Contains("f.csv:2: z = 0.45 m: the run's annulus profile covers z 0 to 0.4 m"));
@@ -253,4 +253,46 @@ TEST_CASE("the fitted scene extends the fitted one and sets the command line's k
   CHECK(s.walls[wall_vessel].e_t == 0.4);
   CHECK(s.walls[wall_distributor].e_n == 0.8);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a zone mean's standard error is its batch-means half-width over t(0.975, b - 1)", "[fit]") {
+  // Ten measured rows of 100 annulus samples each, row means x_k: ten batches of one row, so the
+  // standard error of the mean is sd(x) / sqrt(10), worked here without the batch-means code.
+  const double x[10] = {-0.20, -0.30, -0.25, -0.35, -0.20, -0.30, -0.28, -0.22, -0.31, -0.27};
+  RunResult run;
+  SteadyStateResult& st = run.steady;
+  st.row_interval = 0.1;
+  st.window_start = 0.0;
+  st.complete_rows = 10;
+  double mean = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    SeriesRow row;
+    row.t0 = 0.1 * k;
+    row.t1 = 0.1 * (k + 1);
+    row.count[zone_annulus] = 100;
+    row.vz_sum[zone_annulus] = 100 * x[k];
+    st.rows.push_back(row);
+    mean += x[k] / 10;
+  }
+  double ss = 0.0;
+  for (const double v : x) ss += (v - mean) * (v - mean);
+  const FitEvaluation e = observe_fit_targets(run, {parse_fit_target("annulus.mean_vz=-0.3+-0.02")});
+  CHECK(e.model_se[0] == Approx(std::sqrt(ss / 9.0) / std::sqrt(10.0)).epsilon(1e-9));
+  CHECK(e.correlated == 0);   // alternating row means: no positive lag-1 correlation
+}
+
+TEST_CASE("fit: runs whose standard errors come from correlated batch means are reported", "[fit]") {
+  const FitEvaluator correlated = [](const std::vector<std::vector<double>>& points, const std::string&) {
+    std::vector<FitEvaluation> out(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      out[k].model = {points[k][0]};
+      out[k].model_se = {0.01};
+      out[k].correlated = points[k][0] == 0.0 ? 1 : 0;   // the grid's first run only (the answer is 0.4)
+    }
+    return out;
+  };
+  const FitResult r = fit({{"m", 0.4, 0.01}}, {{{"p"}, 0.0, 1.0}}, correlated);
+  bool said = false;
+  for (const auto& w : r.warnings) said = said || w.find("1 of " + std::to_string(r.runs.size()) + " runs have a zone mean") == 0;
+  CHECK(said);
 }

@@ -337,33 +337,40 @@ std::string run_options_text(const RunArgs& a) {
   return c.empty() ? "the scene's own particles, duration and seed" : "runs with" + c;
 }
 
-// Free keys fitted to measured values (src/fit/calibration.hpp: a grid, then Gauss-Newton
-// refinements on response surfaces): each evaluation a full run with the free keys set, in
-// <out>/fit/run_k; then fit.csv, fit.json and fitted.toml. The bounds' corners are loaded and
-// checked before the first run; runs that change only keys a frozen lattice gas does not depend
-// on share the field the first run solved.
-int do_fit(RunArgs a, const FitArgs& f, const std::vector<std::string>& kokkos_args) {
+// The fit's targets (--target, --profile) and free values (--free), each key free once; `axes`
+// lists the free keys for sweep_shares_field.
+struct FitProblem {
   std::vector<spoutflow::FitQuantity> quantities;
-  for (const std::string& t : f.targets) quantities.push_back(spoutflow::parse_fit_target(t));
-  for (const std::string& p : f.profiles)
-    for (const spoutflow::FitQuantity& q : spoutflow::read_fit_profile(p)) quantities.push_back(q);
+  std::vector<spoutflow::FitTarget> targets;
   std::vector<spoutflow::FreeParameter> free;
-  std::vector<spoutflow::SweepAxis> axes;   // the free keys, for sweep_keeps_gas
+  std::vector<spoutflow::SweepAxis> axes;
+};
+
+FitProblem parse_fit(const FitArgs& f) {
+  FitProblem p;
+  for (const std::string& t : f.targets) p.quantities.push_back(spoutflow::parse_fit_target(t));
+  for (const std::string& file : f.profiles)
+    for (const spoutflow::FitQuantity& q : spoutflow::read_fit_profile(file)) p.quantities.push_back(q);
+  for (const auto& q : p.quantities) p.targets.push_back(q.target);
   for (const std::string& arg : f.free) {
-    free.push_back(spoutflow::parse_free_parameter(arg));
-    for (const std::string& k : free.back().keys) {
-      for (const auto& ax : axes)
+    p.free.push_back(spoutflow::parse_free_parameter(arg));
+    for (const std::string& k : p.free.back().keys) {
+      for (const auto& ax : p.axes)
         if (ax.key == k) throw CommandLineError("--free " + arg + ": " + k + " is free twice");
-      axes.push_back({k, {}});
+      p.axes.push_back({k, {}});
     }
   }
-  std::vector<spoutflow::FitTarget> targets;
-  for (const auto& q : quantities) targets.push_back(q.target);
-  spoutflow::Scene base = spoutflow::load_scene(a.scene, a.settings);
-  apply_overrides(base, a);
-  const std::string dir = base.output_dir + "/fit";
+  return p;
+}
+
+// Every free value at its lower bound, then at its upper one, loaded and checked as a run would
+// be: a bound outside a key's range fails before the first run.
+void check_fit_bounds(const RunArgs& a, const std::vector<spoutflow::FreeParameter>& free, const std::string& dir) {
   std::vector<double> lo, hi;
-  for (const auto& p : free) { lo.push_back(p.lo); hi.push_back(p.hi); }
+  for (const auto& p : free) {
+    lo.push_back(p.lo);
+    hi.push_back(p.hi);
+  }
   for (const bool upper : {false, true}) {
     try {
       sweep_member_scene(a, spoutflow::fit_settings(free, upper ? hi : lo), dir + "/check");
@@ -372,9 +379,23 @@ int do_fit(RunArgs a, const FitArgs& f, const std::vector<std::string>& kokkos_a
                                   " bound: " + e.what());
     }
   }
+}
+
+// Free keys fitted to measured values (src/fit/calibration.hpp: a grid, then Gauss-Newton
+// refinements on response surfaces): each evaluation a full run with the free keys set, in
+// <out>/fit/run_k; then fit.csv, fit.json and fitted.toml. Runs that change only keys a frozen
+// lattice gas does not depend on share the field the first run solved.
+int do_fit(RunArgs a, const FitArgs& f, const std::vector<std::string>& kokkos_args) {
+  const FitProblem fp = parse_fit(f);
+  const auto& quantities = fp.quantities;
+  const auto& free = fp.free;
+  spoutflow::Scene base = spoutflow::load_scene(a.scene, a.settings);
+  apply_overrides(base, a);
+  const std::string dir = base.output_dir + "/fit";
+  check_fit_bounds(a, free, dir);
   spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
   refuse_ignored(kokkos);
-  const bool share = spoutflow::sweep_shares_field(base, axes);
+  const bool share = spoutflow::sweep_shares_field(base, fp.axes);
   const spoutflow::RunOptions opts = member_run_options(a);
   std::vector<std::string> folders;
   std::string field;
@@ -404,7 +425,7 @@ int do_fit(RunArgs a, const FitArgs& f, const std::vector<std::string>& kokkos_a
   };
   spoutflow::FitResult r;
   try {
-    r = spoutflow::fit(targets, free, evaluate, f.options);
+    r = spoutflow::fit(fp.targets, free, evaluate, f.options);
   } catch (const std::invalid_argument& e) {
     throw CommandLineError(e.what());
   }

@@ -239,8 +239,14 @@ FitResult fit(const std::vector<FitTarget>& targets, const std::vector<FreeParam
       r.warnings.push_back(free[j].name() + ": the best value lies on a bound: widen LO:HI, or the targets want a "
                            "value outside it");
   }
+  std::size_t correlated = 0;
+  for (const FitEvaluation& e : r.runs) correlated += e.correlated > 0 ? 1 : 0;
+  if (correlated > 0)
+    r.warnings.push_back(std::to_string(correlated) + " of " + std::to_string(r.runs.size()) +
+                         " runs have a zone mean whose batch means are still correlated: their standard errors, "
+                         "and so the fitted values' intervals, are too small (run longer)");
   // chi^2 above its 99.9 % point for dof degrees of freedom (Wilson-Hilferty, z = 3.09; within
-  // 3 % of the exact quantile from 1 degree of freedom on): the targets are not reproduced.
+  // 3.1 % of the exact quantile from 1 degree of freedom on): the targets are not reproduced.
   const double k = double(r.dof), q999 = k * std::pow(1.0 - 2.0 / (9.0 * k) + 3.09 * std::sqrt(2.0 / (9.0 * k)), 3.0);
   if (r.dof > 0 && r.chi2 > q999) {
     char text[200];

@@ -7,8 +7,8 @@
 // costly, without derivatives. The search is
 //  1. a grid over the bounds (n points per parameter), the best point its start;
 //  2. refinements: a linear response surface m_i(p) ~ a_i + J_i (p - c), regressed by least squares
-//     over the runs within the current box around the centre c (the grid's neighbours, then a
-//     stencil c, c +- h e_j), one Gauss-Newton step on it (bounded to the box and the bounds),
+//     over every run within the current box around the centre c (the grid's neighbours, then
+//     the stencils c, c +- h e_j and earlier runs inside), one Gauss-Newton step on it (bounded to the box and the bounds),
 //     the box halved, a new stencil run there;
 //  3. the answer: the run with the lowest chi^2; its covariance (J^T V J)^-1, V = diag(1/(sigma^2 +
 //     s^2)), from the last response surface (the linearised least-squares covariance; Bard,
@@ -42,6 +42,7 @@ struct FitEvaluation {
   std::vector<double> model, model_se;
   std::string stage;    // "grid", "refine 1", ...
   double chi2 = 0.0;
+  int correlated = 0;   // targets whose standard error comes from batch means still correlated (too small)
 };
 
 // Runs the model at each point (every point within the bounds), in order; returns, per point,

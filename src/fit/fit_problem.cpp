@@ -208,6 +208,7 @@ FitEvaluation observe_fit_targets(const RunResult& run, const std::vector<FitQua
         m = z.mean_vz;
         const BatchMeans ci = zone_vz_interval(run.steady, q.zone);
         if (ci.valid) se = ci.half_width / student_t975(ci.batches - 1);
+        if (ci.valid && ci.correlated) ++e.correlated;
         break;
       }
       case FitQuantity::median_vz: m = z.median_vz; break;
