@@ -595,3 +595,22 @@ TEST_CASE("zone results from sampled particles: a skewed distribution's interpol
   // bin of v: 1 + floor((v + 10) / 0.01): 0.505 -> 1 + 1050 = 1051
   CHECK(res.vz_hist[std::size_t(zone_annulus * zstat::vz_bins + 1051)] == 50);
 }
+
+TEST_CASE("fixed-point sums round in double: values that float would move by more than one unit stay exact",
+          "[statistics]") {
+  // At 33 m/s float's spacing is 3.8e-6, four fixed-point units of 1e-6: rounding through float
+  // gives 33333332, not 33333333. The expected integers are the decimal values over the unit.
+  CHECK(to_fixed(33.333333, 1e-6) == 33333333);
+  CHECK(to_fixed(-40.1234567, 1e-6) == -40123457);   // half away from zero, both signs
+  CHECK(to_fixed(2.5e-6, 1e-6) == 3);
+  CHECK(to_fixed(-2.5e-6, 1e-6) == -3);
+  // Through the zone pass: v_z = 5.7654321 m/s, v_z^2 = 33.24020729971... m^2/s^2 -> 33240207
+  // (float would give 33240208), for each of 3 tube particles.
+  ParticleStore<double> p(3);
+  place(p, std::vector<Vec3<double>>(3, in_tube), std::vector<double>(3, 5.7654321));
+  const SpoutBed<double> bed{SpoutBedParams{}};
+  const RunStatistics<Mem> st(StatisticsLayout{}, 0, tally::size);
+  st.add_zone_sample(sample_zones(Kokkos::DefaultExecutionSpace(), p, bed, st.vz_hist));
+  CHECK((st.get_moment(zstat::vz_sum + zone_tube) == 3 * 5765432));
+  CHECK((st.get_moment(zstat::vz2_sum + zone_tube) == 3 * 33240207));
+}
