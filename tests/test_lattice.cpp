@@ -17,6 +17,7 @@
 
 #include "gas_lattice.hpp"
 #include "lattice_coupling.hpp"
+#include "lattice_harness.hpp"
 #include "lattice_solver.hpp"
 #include "spout_bed.hpp"
 
@@ -31,10 +32,6 @@ namespace {
 
 using Mem = Kokkos::DefaultExecutionSpace::memory_space;
 
-// Gas everywhere: the lattice faces (when not periodic) are the only walls.
-struct AllGas {
-  KOKKOS_INLINE_FUNCTION SdfHit<double> query(const Vec3<double>&) const { return {1e30, {0, 0, 1}, wall_vessel}; }
-};
 // Gas inside a circular pipe of radius R about the axis (cx, cy) along z.
 struct PipeSdf {
   double R, cx, cy;
@@ -52,23 +49,9 @@ struct SlabSdf {
   }
 };
 
-// Lattice units = SI units (dx = dt = rho = 1) with a given tau.
-LatticeUnits unit_lattice(double tau, double cs = 0.0) {
-  LatticeUnits u;
-  u.dx = u.dt = u.rho = 1.0;
-  u.tau = tau;
-  u.nu_lb = u.nu = (tau - 0.5) / 3.0;
-  u.smagorinsky = cs;
-  u.u_lb_max = 0.1;
-  return u;
-}
-
-LatticeBox cube(int nx, int ny, int nz, bool periodic) {
-  LatticeBox b;
-  b.n[0] = nx; b.n[1] = ny; b.n[2] = nz;
-  for (bool& p : b.periodic) p = periodic;
-  return b;
-}
+using test::AllGas;
+using test::cube;
+using test::unit_lattice;
 
 // A random state near rest (density 1 +- 1 %, |u_k| <= 0.05) at equilibrium: a start whose
 // mass and momentum are not special, for the conservation tests.
