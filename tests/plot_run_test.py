@@ -70,7 +70,7 @@ r = subprocess.run([sys.executable, script, out], capture_output=True, text=True
 print(r.stdout, r.stderr)
 if r.returncode != 0:
     sys.exit(f"plot_run.py failed with exit code {r.returncode}")
-expected = ["vz_profiles.png", "vz_distributions.png", "cycle_time.png", "residence_time.png", "impacts.png",
+expected = ["vz_profiles.png", "vz_distributions.png", "cycle_time.png", "residence_time.png", "impacts.png", "impacts_by_zone.png",
             "concentration.png", "snapshot_side_view.png"]
 for name in expected:
     check_png(os.path.join(out, "plots", name))

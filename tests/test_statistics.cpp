@@ -614,3 +614,65 @@ TEST_CASE("fixed-point sums round in double: values that float would move by mor
   CHECK((st.get_moment(zstat::vz_sum + zone_tube) == 3 * 5765432));
   CHECK((st.get_moment(zstat::vz2_sum + zone_tube) == 3 * 33240207));
 }
+
+TEST_CASE("zone results carry the impacts that happened in each zone: means, histograms and the zones.csv columns",
+          "[statistics][impact]") {
+  // 10 impacts on the tube's inner wall in the tube at 1.3 m/s and 12.5 degrees (angle bin 2,
+  // [10, 15); speed bin 5, [1.25, 1.5)), e_n 0.8, e_t 0.6; 4 on the distributor in the gap at
+  // 0.2 m/s and 80 degrees (bins 16 and 0). Means by hand; the angle's fixed-point sum rounds
+  // each 12.5 degrees = 0.21816616 rad to 0.218166, so its mean is 12.499991 degrees.
+  const RunStatistics<Mem> st(StatisticsLayout{}, 0, tally::size);
+  const auto rec = st.impacts;
+  Kokkos::parallel_for(
+      "test::record_zones", Kokkos::RangePolicy<Kokkos::DefaultExecutionSpace>(0, 14), KOKKOS_LAMBDA(const int k) {
+        if (k < 10)
+          rec.record(int(wall_tube_inner), int(zone_tube), 1.3, 12.5 * M_PI / 180.0, 0.8, 0.6);
+        else
+          rec.record(int(wall_distributor), int(zone_gap), 0.2, 80.0 * M_PI / 180.0, 0.5, 0.5);
+      });
+  Kokkos::fence();
+  RunResult res;
+  collect_zone_results(st, res);
+  const ZoneResult& t = res.zones[zone_tube];
+  const ZoneResult& g = res.zones[zone_gap];
+  CHECK(t.impacts == 10);
+  CHECK(t.mean_impact_speed == Approx(1.3).margin(1e-12));
+  CHECK(t.mean_angle_deg == Approx(0.218166 * 180.0 / M_PI).margin(1e-9));
+  CHECK(t.mean_e_n == Approx(0.8).margin(1e-12));
+  CHECK(t.mean_e_t == Approx(0.6).margin(1e-12));
+  REQUIRE(t.angle_hist.size() == std::size_t(istat::angle_bins));
+  REQUIRE(t.speed_hist.size() == std::size_t(istat::speed_bins));
+  for (int b = 0; b < istat::angle_bins; ++b) CHECK(t.angle_hist[std::size_t(b)] == (b == 2 ? 10 : 0));
+  for (int b = 0; b < istat::speed_bins; ++b) CHECK(t.speed_hist[std::size_t(b)] == (b == 5 ? 10 : 0));
+  CHECK(g.impacts == 4);
+  CHECK(g.mean_impact_speed == Approx(0.2).margin(1e-12));
+  CHECK(g.angle_hist[16] == 4);
+  CHECK(g.speed_hist[0] == 4);
+  CHECK(res.zones[zone_annulus].impacts == 0);
+  CHECK(res.zones[zone_annulus].mean_angle_deg == 0.0);
+  // zones.csv: the tube row's columns by the header's names
+  std::istringstream csv(zones_csv(res));
+  std::string header, line;
+  std::getline(csv, header);
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
+    return out;
+  };
+  const std::vector<std::string> names = split(header);
+  std::map<std::string, std::string> tube;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> cells = split(line);
+    REQUIRE(cells.size() == names.size());
+    if (cells[0] == "draft_tube")
+      for (std::size_t c = 0; c < cells.size(); ++c) tube[names[c]] = cells[c];
+  }
+  REQUIRE(!tube.empty());
+  CHECK(std::stod(tube["mean_impact_normal_speed_m_per_s"]) == Approx(1.3).margin(1e-12));
+  CHECK(std::stod(tube["mean_impact_angle_deg"]) == Approx(12.499991).margin(1e-6));
+  CHECK(tube["angle_10_15_deg"] == "10");
+  CHECK(tube["angle_5_10_deg"] == "0");
+  CHECK(tube["speed_1.25_1.5_m_per_s"] == "10");
+  CHECK(tube["impacts"] == "10");
+}

@@ -11,6 +11,7 @@ Writes into PLOTDIR (default OUTDIR/plots):
                            and the life-table median (open cycles included)
   residence_time.png       draft-tube residence time per pass
   impacts.png              impact angle and normal-speed histograms per wall
+  impacts_by_zone.png      the same for the impacts that happened in each zone (zones.csv)
   concentration.png        time-averaged particle number per m^3 on the r-z grid
   snapshot_side_view.png   x-z side view of the last HDF5 snapshot (OUTDIR/snapshots/particles_NNNNNN.h5),
                            coloured by speed; skipped with a note when there is none
@@ -180,23 +181,23 @@ def plot_sweep(sweep, plt, np, save, source):
     save(fig, "sweep_vz.png")
 
 
-def plot_sweep_folder(sweep_path, args):
-    try:
-        with open(sweep_path) as f:
-            sweep = json.load(f)
-    except (OSError, ValueError) as e:
-        fail(f"{sweep_path}: not readable as JSON ({e})")
+def plot_modules():
+    """numpy and pyplot on the Agg backend (no display needed), or exit 3 with the reason."""
     try:
         import numpy as np
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-    except ImportError as e:
+    except ImportError as e:   # found by ensure_modules but broken (another numpy's build, for one)
         fail(f"needs numpy and matplotlib ({e}; this is {sys.executable})", code=3)
+    return np, plt
+
+
+def png_writer(plt, args, written):
+    """save(fig, name): the figure as a PNG in --out (default OUTDIR/plots), its path added to `written`."""
     plotdir = args.out or os.path.join(args.outdir, "plots")
     os.makedirs(plotdir, exist_ok=True)
-    written = []
 
     def save(fig, name):
         path = os.path.join(plotdir, name)
@@ -204,6 +205,18 @@ def plot_sweep_folder(sweep_path, args):
         plt.close(fig)
         written.append(path)
 
+    return save
+
+
+def plot_sweep_folder(sweep_path, args):
+    try:
+        with open(sweep_path) as f:
+            sweep = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{sweep_path}: not readable as JSON ({e})")
+    np, plt = plot_modules()
+    written = []
+    save = png_writer(plt, args, written)
     plot_sweep(sweep, plt, np, save, sweep_path)
     for w in written:
         print(w)
@@ -242,27 +255,13 @@ def main(argv=None):
     if not isinstance(summary, dict) or "spoutflow_version" not in summary:
         fail(f"{summary_path}: not a spoutflow summary (no spoutflow_version)")
 
-    try:
-        import numpy as np
-        import matplotlib
+    np, plt = plot_modules()
+    from matplotlib.colors import LogNorm
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        from matplotlib.colors import LogNorm
-    except ImportError as e:   # found by ensure_modules but broken (another numpy's build, for one)
-        fail(f"needs numpy and matplotlib ({e}; this is {sys.executable})", code=3)
-
-    plotdir = args.out or os.path.join(outdir, "plots")
-    os.makedirs(plotdir, exist_ok=True)
     written = []
+    save = png_writer(plt, args, written)
     title = f"{summary.get('scene', '?')}  ({summary.get('particles', '?')} particles, " \
             f"{summary.get('simulated_time_s', 0):.3g} s)"
-
-    def save(fig, name):
-        path = os.path.join(plotdir, name)
-        fig.savefig(path, dpi=args.dpi)
-        plt.close(fig)
-        written.append(path)
 
     def table(name):
         path = os.path.join(outdir, name)
@@ -357,26 +356,32 @@ def main(argv=None):
         fig.tight_layout()
         save(fig, f"{name}.png")
 
-    # impact histograms per wall
-    imp = table("impacts.csv")
-    if imp:
-        walls = [r for r in imp if r["impacts"] > 0] or imp
-        fig, ax = plt.subplots(2, len(walls), figsize=(3.2 * len(walls), 6), squeeze=False)
-        angle_cols = [k for k in imp[0] if k.startswith("angle_") and k.endswith("_deg")]
-        speed_cols = [k for k in imp[0] if k.startswith("speed_") and k.endswith("_m_per_s")]
-        for j, r in enumerate(walls):
-            a_lo = [float(k.split("_")[1]) for k in angle_cols]
+    # impact histograms per wall, and per zone (the impacts that happened in it, on any wall)
+    def impact_histograms(rows, label, name):
+        shown = [r for r in rows if r["impacts"] > 0] or rows
+        fig, ax = plt.subplots(2, len(shown), figsize=(3.2 * len(shown), 6), squeeze=False)
+        angle_cols = [k for k in rows[0] if k.startswith("angle_") and k.endswith("_deg")]
+        speed_cols = [k for k in rows[0] if k.startswith("speed_") and k.endswith("_m_per_s")]
+        a_lo = [float(k.split("_")[1]) for k in angle_cols]
+        s_lo = [float(k.split("_")[1]) for k in speed_cols]
+        for j, r in enumerate(shown):
             ax[0][j].bar(a_lo, [r[k] for k in angle_cols], width=a_lo[1] - a_lo[0], align="edge", color="C1")
-            ax[0][j].set_title(f"{r['wall']} ({r['model']}): {int(r['impacts'])}", fontsize=9)
+            ax[0][j].set_title(f"{label(r)}: {int(r['impacts'])}", fontsize=9)
             ax[0][j].set_xlabel("impact angle (deg)")
-            s_lo = [float(k.split("_")[1]) for k in speed_cols]
             ax[1][j].bar(s_lo, [r[k] for k in speed_cols], width=s_lo[1] - s_lo[0], align="edge", color="C4")
             ax[1][j].set_xlabel("normal impact speed (m/s)")
         ax[0][0].set_ylabel("impacts")
         ax[1][0].set_ylabel("impacts")
         fig.suptitle(title + "  (last speed bin open-ended)", fontsize=9)
         fig.tight_layout()
-        save(fig, "impacts.png")
+        save(fig, name)
+
+    imp = table("impacts.csv")
+    if imp:
+        impact_histograms(imp, lambda r: f"{r['wall']} ({r['model']})", "impacts.png")
+    zones = table("zones.csv")
+    if zones and "angle_0_5_deg" in zones[0]:
+        impact_histograms(zones, lambda r: f"in the {r['zone']}", "impacts_by_zone.png")
 
     # r-z concentration map
     cm = table("concentration.csv")

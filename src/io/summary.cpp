@@ -30,6 +30,31 @@ std::string int_list(const std::vector<std::int64_t>& v) {
   return out + "]";
 }
 
+// An impact row's means and histograms (a wall's or a zone's), as the JSON members after "impacts".
+std::string impact_json(const ImpactSummary& m) {
+  return ", \"mean_impact_normal_speed_m_per_s\": " + num(m.mean_impact_speed) + ", \"mean_impact_angle_deg\": " +
+         num(m.mean_angle_deg) + ", \"mean_e_n\": " + num(m.mean_e_n) + ", \"mean_e_t\": " + num(m.mean_e_t) +
+         ",\n      \"angle_histogram\": " + int_list(m.angle_hist) + ",\n      \"speed_histogram\": " + int_list(m.speed_hist);
+}
+
+// The histogram columns of impacts.csv and zones.csv: 5-degree angle bins, then 0.25 m/s
+// normal-speed bins (the last one open).
+std::string impact_histogram_header() {
+  std::string h;
+  for (int b = 0; b < istat::angle_bins; ++b)
+    h += ",angle_" + num(b * istat::angle_bin_deg) + "_" + num((b + 1) * istat::angle_bin_deg) + "_deg";
+  for (int b = 0; b < istat::speed_bins; ++b)
+    h += ",speed_" + num(b * istat::speed_bin) + "_" + (b + 1 < istat::speed_bins ? num((b + 1) * istat::speed_bin) : "inf") +
+         "_m_per_s";
+  return h;
+}
+std::string impact_histogram_cells(const ImpactSummary& m) {
+  std::string c;
+  for (auto n : m.angle_hist) c += "," + std::to_string(n);
+  for (auto n : m.speed_hist) c += "," + std::to_string(n);
+  return c;
+}
+
 // The steady-state analysis (src/statistics/zone_series.hpp) as a JSON object.
 std::string steady_state_json(const SteadyStateResult& st) {
   std::ostringstream o;
@@ -193,9 +218,8 @@ std::string summary_json(const RunResult& r) {
     o << "    " << quoted(zone_name(z)) << ": {\"particle_samples\": " << zr.samples
       << ", \"fraction\": " << num(zr.fraction) << ", \"mean_vz_m_per_s\": " << num(zr.mean_vz)
       << ", \"median_vz_m_per_s\": " << num(zr.median_vz) << ", \"median_vz_open\": " << boolean(zr.median_vz_open != 0)
-      << ", \"std_vz_m_per_s\": " << num(zr.std_vz)
-      << ", \"impacts\": " << zr.impacts << ", \"mean_e_n\": " << num(zr.mean_e_n) << ", \"mean_e_t\": " << num(zr.mean_e_t)
-      << ", \"gas_mean_uz_m_per_s\": " << num(r.gas_report.zone_uz[z]) << "}" << (z + 1 < num_zones ? "," : "") << "\n";
+      << ", \"std_vz_m_per_s\": " << num(zr.std_vz) << ", \"gas_mean_uz_m_per_s\": " << num(r.gas_report.zone_uz[z])
+      << ",\n      \"impacts\": " << zr.impacts << impact_json(zr) << "}" << (z + 1 < num_zones ? "," : "") << "\n";
   }
   o << "  },\n";
   const GasReport& g = r.gas_report;
@@ -247,11 +271,8 @@ std::string summary_json(const RunResult& r) {
   for (int w = 0; w < num_walls; ++w) {
     const WallResult& wr = r.walls_by_id[w];
     o << "    " << quoted(wall_name(w)) << ": {\"model\": " << quoted(wr.model) << ", \"impacts\": " << wr.impacts
-      << ", \"impacts_per_particle_per_s\": " << num(wr.impact_rate)
-      << ", \"mean_impact_normal_speed_m_per_s\": " << num(wr.mean_impact_speed)
-      << ", \"mean_impact_angle_deg\": " << num(wr.mean_angle_deg) << ", \"mean_e_n\": " << num(wr.mean_e_n)
-      << ", \"mean_e_t\": " << num(wr.mean_e_t) << ",\n      \"angle_histogram\": " << int_list(wr.angle_hist)
-      << ",\n      \"speed_histogram\": " << int_list(wr.speed_hist) << "}" << (w + 1 < num_walls ? "," : "") << "\n";
+      << ", \"impacts_per_particle_per_s\": " << num(wr.impact_rate) << impact_json(wr) << "}"
+      << (w + 1 < num_walls ? "," : "") << "\n";
   }
   o << "  }\n}\n";
   return o.str();
@@ -259,20 +280,13 @@ std::string summary_json(const RunResult& r) {
 
 std::string impacts_csv(const RunResult& r) {
   std::ostringstream o;
-  o << "wall,model,impacts,impacts_per_particle_per_s,mean_impact_normal_speed_m_per_s,mean_impact_angle_deg,mean_e_n,mean_e_t";
-  for (int b = 0; b < istat::angle_bins; ++b)
-    o << ",angle_" << num(b * istat::angle_bin_deg) << "_" << num((b + 1) * istat::angle_bin_deg) << "_deg";
-  for (int b = 0; b < istat::speed_bins; ++b)
-    o << ",speed_" << num(b * istat::speed_bin) << "_" << (b + 1 < istat::speed_bins ? num((b + 1) * istat::speed_bin) : "inf")
-      << "_m_per_s";
-  o << "\n";
+  o << "wall,model,impacts,impacts_per_particle_per_s,mean_impact_normal_speed_m_per_s,mean_impact_angle_deg,mean_e_n,mean_e_t"
+    << impact_histogram_header() << "\n";
   for (int w = 0; w < num_walls; ++w) {
     const WallResult& wr = r.walls_by_id[w];
     o << wall_name(w) << "," << wr.model << "," << wr.impacts << "," << num(wr.impact_rate) << "," << num(wr.mean_impact_speed)
-      << "," << num(wr.mean_angle_deg) << "," << num(wr.mean_e_n) << "," << num(wr.mean_e_t);
-    for (auto c : wr.angle_hist) o << "," << c;
-    for (auto c : wr.speed_hist) o << "," << c;
-    o << "\n";
+      << "," << num(wr.mean_angle_deg) << "," << num(wr.mean_e_n) << "," << num(wr.mean_e_t) << impact_histogram_cells(wr)
+      << "\n";
   }
   return o.str();
 }
@@ -280,12 +294,14 @@ std::string impacts_csv(const RunResult& r) {
 std::string zones_csv(const RunResult& r) {
   std::ostringstream o;
   o << "zone,particle_samples,fraction,mean_vz_m_per_s,median_vz_m_per_s,std_vz_m_per_s,impacts,mean_e_n,mean_e_t,"
-       "gas_mean_uz_m_per_s,median_vz_open\n";
+       "gas_mean_uz_m_per_s,median_vz_open,mean_impact_normal_speed_m_per_s,mean_impact_angle_deg"
+    << impact_histogram_header() << "\n";
   for (int z = 0; z < num_zones; ++z) {
     const ZoneResult& zr = r.zones[z];
     o << zone_name(z) << "," << zr.samples << "," << num(zr.fraction) << "," << num(zr.mean_vz) << "," << num(zr.median_vz)
       << "," << num(zr.std_vz) << "," << zr.impacts << "," << num(zr.mean_e_n) << "," << num(zr.mean_e_t) << ","
-      << num(r.gas_report.zone_uz[z]) << "," << zr.median_vz_open << "\n";
+      << num(r.gas_report.zone_uz[z]) << "," << zr.median_vz_open << "," << num(zr.mean_impact_speed) << ","
+      << num(zr.mean_angle_deg) << impact_histogram_cells(zr) << "\n";
   }
   return o.str();
 }

@@ -11,25 +11,28 @@
 
 namespace spoutflow {
 
-struct ZoneResult {
+// The impacts of one row of the impact tables (kernels/impact_statistics.hpp): a wall's, or a
+// zone's (the impacts that happened in it, on whichever wall); after the warm-up only.
+struct ImpactSummary {
+  std::int64_t impacts = 0;
+  double mean_impact_speed = 0.0;   // mean |v_n| before impact, m/s
+  double mean_angle_deg = 0.0;      // mean impact angle from the wall plane
+  double mean_e_n = 0.0, mean_e_t = 0.0;   // coefficients applied (model output)
+  std::vector<std::int64_t> angle_hist, speed_hist;   // bins: impact_statistics.hpp
+};
+
+struct ZoneResult : ImpactSummary {
   std::int64_t samples = 0;     // particle-samples taken in the zone
   double fraction = 0.0;        // mean fraction of the particles in the zone
   double mean_vz = 0.0;         // m/s
   double median_vz = 0.0;       // m/s, from 0.01 m/s bins
   int median_vz_open = 0;       // -1 / +1: the median falls in the open bin below -10 / above +10 m/s (median_vz is that edge)
   double std_vz = 0.0;          // m/s
-  std::int64_t impacts = 0;     // wall impacts that happened in the zone
-  double mean_e_n = 0.0, mean_e_t = 0.0;   // coefficients applied at those impacts
 };
 
-struct WallResult {
+struct WallResult : ImpactSummary {
   std::string model;
-  std::int64_t impacts = 0;
-  double mean_impact_speed = 0.0;   // mean |v_n| before impact, m/s
-  double mean_angle_deg = 0.0;      // mean impact angle from the wall plane
-  double mean_e_n = 0.0, mean_e_t = 0.0;   // coefficients applied (model output)
   double impact_rate = 0.0;         // impacts per particle per measured second (impacts after the warm-up only)
-  std::vector<std::int64_t> angle_hist, speed_hist;   // bins: impact_statistics.hpp
 };
 
 // A distribution of times (cycle time, residence time per pass), from whole steps.

@@ -309,16 +309,10 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   const auto imp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.impacts.data);
   for (int w = 0; w < num_walls; ++w) {
     WallResult& wr = res.walls_by_id[w];
+    static_cast<ImpactSummary&>(wr) = impact_summary(imp, w);
     wr.model = s.walls[w].model;
-    wr.impacts = imp(w, istat::count);
-    wr.mean_impact_speed = fixed_mean(imp(w, istat::vn_sum), wr.impacts);
-    wr.mean_angle_deg = fixed_mean(imp(w, istat::theta_sum), wr.impacts) * 180.0 / M_PI;
-    wr.mean_e_n = fixed_mean(imp(w, istat::en_sum), wr.impacts);
-    wr.mean_e_t = fixed_mean(imp(w, istat::et_sum), wr.impacts);
     wr.impact_rate = measured > 0 ? double(wr.impacts) / (double(s.count) * measured) : 0.0;
     res.impacts_warmup -= wr.impacts;
-    for (int b = 0; b < istat::angle_bins; ++b) wr.angle_hist.push_back(imp(w, istat::angle_hist + b));
-    for (int b = 0; b < istat::speed_bins; ++b) wr.speed_hist.push_back(imp(w, istat::speed_hist + b));
   }
   res.impacts = st.push_tally(tally::impacts);
   res.impacts_warmup += res.impacts;   // every impact the push resolved, less those the tables hold

@@ -115,9 +115,23 @@ void collect_open_cycles(const RunStatistics<Mem>& st, std::int64_t end_step, Ci
 // Mean of fixed-point impact sums (units of istat::unit) over n impacts; 0 when none.
 inline double fixed_mean(std::int64_t sum, std::int64_t n) { return n > 0 ? double(sum) * istat::unit / double(n) : 0.0; }
 
-// Fills res.zones (samples, mean, std and median of v_z, fraction of the particle-samples,
-// impacts with their mean e_n, e_t) and res.vz_hist from the zone moments, the v_z histogram
-// and the impact tables.
+// One row of the impact tables (host mirror `imp`, (rows, fields)) as counts, means and histograms.
+template <class HostView>
+ImpactSummary impact_summary(const HostView& imp, int row) {
+  ImpactSummary s;
+  s.impacts = imp(row, istat::count);
+  s.mean_impact_speed = fixed_mean(imp(row, istat::vn_sum), s.impacts);
+  s.mean_angle_deg = fixed_mean(imp(row, istat::theta_sum), s.impacts) * 180.0 / M_PI;
+  s.mean_e_n = fixed_mean(imp(row, istat::en_sum), s.impacts);
+  s.mean_e_t = fixed_mean(imp(row, istat::et_sum), s.impacts);
+  for (int b = 0; b < istat::angle_bins; ++b) s.angle_hist.push_back(imp(row, istat::angle_hist + b));
+  for (int b = 0; b < istat::speed_bins; ++b) s.speed_hist.push_back(imp(row, istat::speed_hist + b));
+  return s;
+}
+
+// Fills res.zones (samples, mean, std and median of v_z, fraction of the particle-samples, the
+// impacts that happened in the zone: speeds, angles, e_n, e_t and histograms) and res.vz_hist
+// from the zone moments, the v_z histogram and the impact tables.
 template <class Mem>
 void collect_zone_results(const RunStatistics<Mem>& st, RunResult& res) {
   const auto hist = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.vz_hist);
@@ -140,10 +154,7 @@ void collect_zone_results(const RunStatistics<Mem>& st, RunResult& res) {
     }
     z.fraction = total_active_samples > 0 ? double(zcount) / double(total_active_samples) : 0.0;
     for (int b = 0; b < zstat::vz_bins; ++b) res.vz_hist.push_back(hist(k, b));
-    const int row = num_walls + k;
-    z.impacts = imp(row, istat::count);
-    z.mean_e_n = fixed_mean(imp(row, istat::en_sum), z.impacts);
-    z.mean_e_t = fixed_mean(imp(row, istat::et_sum), z.impacts);
+    static_cast<ImpactSummary&>(z) = impact_summary(imp, num_walls + k);
   }
 }
 
