@@ -33,7 +33,7 @@ struct DragStokes {
 };
 
 // Schiller & Naumann (1933): f = 1 + 0.15 Re^0.687 for Re <= 1000, else C_D = 0.44, f = 0.44 Re / 24.
-// The two branches meet within 2 % at Re = 1000 (f = 17.79 vs 18.33), as in the original fit.
+// The two branches meet within 0.4 % at Re = 1000 (f = 18.26 vs 18.33), as in the original fit.
 struct DragSchillerNaumann {
   static constexpr const char* name = "schiller-naumann";
   static constexpr bool has_fluid = true;

@@ -267,6 +267,21 @@ spoutflow::RunOptions member_run_options(const RunArgs& a) {
   return opts;
 }
 
+// One sweep member or fit run in its own folder: a progress line naming it and the keys it
+// sets (and `note`), the run, its outputs written atomically over an earlier run's.
+spoutflow::RunResult run_member(const spoutflow::Scene& s, const spoutflow::RunOptions& opts, const std::string& label,
+                                const std::vector<std::string>& set, const std::string& note) {
+  if (!opts.quiet) {
+    std::cerr << "[spoutflow] " << label << ":";
+    for (const std::string& m : set) std::cerr << " " << m;
+    std::cerr << note << "\n";
+  }
+  spoutflow::prepare_output_dir(s.output_dir);
+  spoutflow::RunResult r = spoutflow::run_scene(s, opts);
+  remove_earlier_run(s.output_dir, write_run_outputs(s.output_dir, r), 0);
+  return r;
+}
+
 // Every combination of the swept keys, member after member, each a full run in its folder;
 // then sweep.csv, sweep.json and a short table. Every member is loaded and checked before the
 // first one runs, so a bad value fails in seconds, not after hours. Members that change only
@@ -301,14 +316,9 @@ int do_sweep(RunArgs a, const std::vector<std::string>& sets, const std::vector<
   std::vector<spoutflow::RunResult> results;
   for (std::size_t k = 0; k < scenes.size(); ++k) {
     if (share && k > 0) scenes[k].lattice.field_file = scenes[0].output_dir + "/gas_field.h5";
-    if (!a.quiet) {
-      std::cerr << "[spoutflow] sweep: " << folders[k] << " (" << k + 1 << "/" << scenes.size() << "):";
-      for (const std::string& m : members[k]) std::cerr << " " << m;
-      std::cerr << (share && k > 0 ? "  (the gas field of " + folders[0] + ")" : "") << "\n";
-    }
-    spoutflow::prepare_output_dir(scenes[k].output_dir);
-    results.push_back(spoutflow::run_scene(scenes[k], opts));
-    remove_earlier_run(scenes[k].output_dir, write_run_outputs(scenes[k].output_dir, results.back()), 0);
+    const std::string label = "sweep: " + folders[k] + " (" + std::to_string(k + 1) + "/" + std::to_string(scenes.size()) + ")";
+    results.push_back(run_member(scenes[k], opts, label, members[k],
+                                 share && k > 0 ? "  (the gas field of " + folders[0] + ")" : ""));
   }
   std::cout << spoutflow::sweep_table(axes, members, results);
   spoutflow::write_file_atomic(dir + "/sweep.csv", spoutflow::sweep_csv(axes, members, folders, results));
@@ -408,14 +418,7 @@ int do_fit(RunArgs a, const FitArgs& f, const std::vector<std::string>& kokkos_a
       const std::vector<std::string> set = spoutflow::fit_settings(free, p);
       spoutflow::Scene s = sweep_member_scene(a, set, dir + "/" + name);
       if (!field.empty()) s.lattice.field_file = field;
-      if (!a.quiet) {
-        std::cerr << "[spoutflow] fit: " << name << " (" << stage << "):";
-        for (const std::string& m : set) std::cerr << " " << m;
-        std::cerr << "\n";
-      }
-      spoutflow::prepare_output_dir(s.output_dir);
-      const spoutflow::RunResult r = spoutflow::run_scene(s, opts);
-      remove_earlier_run(s.output_dir, write_run_outputs(s.output_dir, r), 0);
+      const spoutflow::RunResult r = run_member(s, opts, std::string("fit: ") + name + " (" + stage + ")", set, "");
       if (share && field.empty()) field = s.output_dir + "/gas_field.h5";
       failed = failed || r.errors > 0 || r.wall_violations > 0;
       out.push_back(spoutflow::observe_fit_targets(r, quantities));

@@ -18,11 +18,21 @@ std::string FreeParameter::name() const {
   return out;
 }
 
+namespace {
+// Each target's variance: its own sigma^2 and the run's standard error squared.
+std::vector<double> variances(const std::vector<FitTarget>& targets, const FitEvaluation& e) {
+  std::vector<double> v(targets.size());
+  for (std::size_t i = 0; i < targets.size(); ++i) v[i] = targets[i].sigma * targets[i].sigma + e.model_se[i] * e.model_se[i];
+  return v;
+}
+}  // namespace
+
 double fit_chi2(const std::vector<FitTarget>& targets, const FitEvaluation& e) {
+  const std::vector<double> v = variances(targets, e);
   double chi2 = 0.0;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const double r = e.model[i] - targets[i].value;
-    chi2 += r * r / (targets[i].sigma * targets[i].sigma + e.model_se[i] * e.model_se[i]);
+    chi2 += r * r / v[i];
   }
   return chi2;
 }
@@ -140,12 +150,6 @@ std::vector<FitEvaluation> in_box(const std::vector<FitEvaluation>& runs, const 
     if (inside) out.push_back(e);
   }
   return out;
-}
-
-std::vector<double> variances(const std::vector<FitTarget>& targets, const FitEvaluation& e) {
-  std::vector<double> v(targets.size());
-  for (std::size_t i = 0; i < targets.size(); ++i) v[i] = targets[i].sigma * targets[i].sigma + e.model_se[i] * e.model_se[i];
-  return v;
 }
 
 void check_problem(const std::vector<FitTarget>& targets, const std::vector<FreeParameter>& free, int n) {
