@@ -172,9 +172,12 @@ TEST_CASE("A run sorted by gas cell every few steps ends with the same particles
   CHECK(a.res.circulation.transitions == b.res.circulation.transitions);
   CHECK(a.res.circulation.cycle.hist == b.res.circulation.cycle.hist);
   CHECK(a.res.vz_hist == b.res.vz_hist);
+  std::int64_t sampled = 0;   // the comparisons below are of something
   for (int k = 0; k < 4; ++k) {
     CHECK(a.res.zones[k].samples == b.res.zones[k].samples);
     CHECK(a.res.zones[k].mean_vz == b.res.zones[k].mean_vz);
+    sampled += a.res.zones[k].samples;
   }
+  CHECK(sampled > 0);
   fs::remove_all(root);
 }

@@ -106,12 +106,18 @@ TEST_CASE("A run split at a checkpoint equals the run in one piece, bit for bit"
   CHECK(one.impacts > 100);
   CHECK(one.gas_report.zone_uz == two.gas_report.zone_uz);
   CHECK(one.samples == two.samples);
+  std::int64_t sampled = 0, zone_impacts = 0;   // the comparisons below are of something
   for (int z = 0; z < 4; ++z) {
     CHECK(one.zones[z].samples == two.zones[z].samples);
     CHECK(one.zones[z].mean_vz == two.zones[z].mean_vz);
     CHECK(one.zones[z].median_vz == two.zones[z].median_vz);
     CHECK(one.zones[z].mean_e_n == two.zones[z].mean_e_n);
+    CHECK(one.zones[z].angle_hist == two.zones[z].angle_hist);
+    sampled += one.zones[z].samples;
+    zone_impacts += one.zones[z].impacts;
   }
+  CHECK(sampled > 0);
+  CHECK(zone_impacts > 0);
   for (int w = 0; w < 6; ++w) CHECK(one.walls_by_id[w].angle_hist == two.walls_by_id[w].angle_hist);
   // the time series (warm-up included) continues where the first half left it
   REQUIRE(one.steady.rows.size() == two.steady.rows.size());
