@@ -49,17 +49,21 @@ double plane_poiseuille_error(double tau, const LatticeOptions& opt) {
 
 TEST_CASE("lattice: TRT's default magic parameter 3/16 puts halfway walls midway: plane Poiseuille exact", "[lattice]") {
   // TRT with Lambda = (tau+ - 1/2)(tau- - 1/2) = 3/16 and halfway bounce-back reproduces the
-  // parabola exactly, at any viscosity (Ginzburg & d'Humieres, Phys. Rev. E 68 (2003) 066614);
-  // other Lambda move the wall by a viscosity-independent slip of order (16 Lambda - 3)/H^2.
-  // tau 0.9 and 1.4 keep omega- above its floor of 1 (the default options, as the engine runs).
+  // parabola exactly, at any viscosity (Ginzburg & d'Humieres, Phys. Rev. E 68 (2003) 066614).
+  // Another Lambda adds a uniform slip (16 Lambda - 3) F / (24 nu), the same at every viscosity:
+  // with F = 8 nu u_max / H^2 that is (16 Lambda - 3) / (3 H^2) of u_max, 1/192 for Lambda = 1/4
+  // and H = 8. tau 0.9 and 1.4 keep omega- above its floor of 1 (the default options, as the
+  // engine runs them).
   const LatticeOptions engine;
   for (double tau : {0.9, 1.4}) CHECK(plane_poiseuille_error(tau, engine) < 1e-9);
   LatticeOptions other = engine;
   other.lambda = 1.0 / 4.0;
   other.omega_minus_min = 0.0;   // Lambda exactly 1/4
-  const double slip = plane_poiseuille_error(0.9, other);
-  INFO("Lambda = 1/4: largest error " << slip << " of u_max");
-  CHECK(slip > 1e-4);   // the exactness is Lambda's, not the test's
+  for (double tau : {0.9, 1.4}) {
+    const double slip = plane_poiseuille_error(tau, other);
+    INFO("Lambda = 1/4, tau " << tau << ": largest error " << slip << " of u_max");
+    CHECK(slip == Approx(1.0 / 192.0).epsilon(1e-6));   // the exactness is Lambda's, not the test's
+  }
 }
 
 TEST_CASE("lattice: one deposited point force splits among its eight corners by the trilinear weights",

@@ -601,9 +601,9 @@ TEST_CASE("fixed-point sums round in double: values that float would move by mor
   // At 33 m/s float's spacing is 3.8e-6, four fixed-point units of 1e-6: rounding through float
   // gives 33333332, not 33333333. The expected integers are the decimal values over the unit.
   CHECK(to_fixed(33.333333, 1e-6) == 33333333);
-  CHECK(to_fixed(-40.1234567, 1e-6) == -40123457);   // half away from zero, both signs
-  CHECK(to_fixed(2.5e-6, 1e-6) == 3);
-  CHECK(to_fixed(-2.5e-6, 1e-6) == -3);
+  CHECK(to_fixed(-40.1234567, 1e-6) == -40123457);
+  CHECK(to_fixed(1.25, 0.5) == 3);     // an exact half rounds away from zero, both signs
+  CHECK(to_fixed(-1.25, 0.5) == -3);
   // Through the zone pass: v_z = 5.7654321 m/s, v_z^2 = 33.24020729971... m^2/s^2 -> 33240207
   // (float would give 33240208), for each of 3 tube particles.
   ParticleStore<double> p(3);
