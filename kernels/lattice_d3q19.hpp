@@ -45,6 +45,10 @@
 
 #if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__clang__)
 #define SPOUTFLOW_UNROLL _Pragma("unroll")
+#elif defined(__CUDACC__) || defined(__HIPCC__)
+// The host pass of a device compiler: its front end rejects GCC's pragma ("unrecognized GCC
+// pragma"), and host loops of a device build are not the hot path.
+#define SPOUTFLOW_UNROLL
 #elif defined(__GNUC__)
 #define SPOUTFLOW_UNROLL _Pragma("GCC unroll 20")
 #else
