@@ -34,8 +34,8 @@ Each step's CLI output goes to OUT/logs/<step>.log. OUT/study.json records the o
   grid_vz.png              heat maps over e_n x e_t of tube and annulus mean v_z (mean +- 95 %)
   profiles_height.png      v_z over height in the tube and in the annulus, one line per model
   profiles_radius.png      v_z over radius, one panel per height band, one line per model
-  impacts.png              impact-angle and normal-speed distributions of the tube wall (tube_inner) and
-                           of the annulus walls (vessel + tube_outer + distributor), one line per model
+  impacts.png              impact-angle and normal-speed distributions of the impacts in the draft tube,
+                           the annulus and the gap (where the distributor's are), one line per model
   restitution_applied.png  mean e_n and e_t applied at impacts in the tube and in the annulus, per model
   sensitivities.png        d(mean v_z)/d(coefficient) per wall and coefficient, tube and annulus, 95 %
 and the Markdown tables (printed to stdout too): per model, per grid member, the sensitivities,
@@ -75,8 +75,6 @@ SENS_COEFS = ("e_n", "e_t")
 SENS_STEP = -0.2                    # the coefficient change of a sensitivity run
 ZONES = ("draft_tube", "annulus")   # the two zones the study is about
 ZONE_LABEL = {"draft_tube": "draft tube", "annulus": "annulus"}
-TUBE_WALLS = ("tube_inner",)
-ANNULUS_WALLS = ("vessel", "tube_outer", "distributor")
 DPI = 110
 # Two-sided 95 % quantiles of Student's t, df = 1..30: at most 30 batches, so no more is needed.
 T975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
@@ -678,24 +676,31 @@ def fig_profiles_radius(study, figdir):
     save(fig, figdir, "profiles_radius.png")
 
 
-def wall_histograms(summary, walls):
-    """Summed impact-angle and normal-speed histograms of a group of walls, and the impact count."""
-    ang = sum(np.array(summary["walls"][w]["angle_histogram"], float) for w in walls)
-    spd = sum(np.array(summary["walls"][w]["speed_histogram"], float) for w in walls)
-    return ang, spd, int(sum(summary["walls"][w]["impacts"] for w in walls))
+def zone_histograms(summary, zone):
+    """Impact-angle and normal-speed histograms of the impacts that happened in a zone (on any
+    wall; zones.csv's columns, summary.json's zones), and their count."""
+    z = summary["zones"][zone]
+    if "angle_histogram" not in z:
+        raise StudyError(f"summary.json has no impact histograms per zone (zone {zone}): rerun the study "
+                         "with a spoutflow that writes them")
+    return np.array(z["angle_histogram"], float), np.array(z["speed_histogram"], float), int(z["impacts"])
+
+
+IMPACT_ZONES = (("draft_tube", "in the draft tube"), ("annulus", "in the annulus"),
+                ("gap", "in the gap (below the tube: the distributor's impacts)"))
 
 
 def fig_impacts(study, figdir):
-    """Normalised impact-angle and normal-speed distributions of the tube and the annulus walls."""
+    """Normalised impact-angle and normal-speed distributions of the impacts in each zone, per model."""
     colors = model_colors(study["models"])
-    first = next(iter(study["models"].values()))["summary"]["impact_histograms"]
-    da, ds = first["angle_bin_deg"], first["speed_bin_m_per_s"]
-    n_speed = len(next(iter(study["models"].values()))["summary"]["walls"][TUBE_WALLS[0]]["speed_histogram"])
-    fig, axes = plt.subplots(2, 2, figsize=(13, 8.5))
-    groups = (("tube wall (tube_inner)", TUBE_WALLS), ("annulus walls (vessel + tube_outer + distributor)", ANNULUS_WALLS))
-    for row, (title, walls) in enumerate(groups):
+    first = next(iter(study["models"].values()))["summary"]
+    da, ds = first["impact_histograms"]["angle_bin_deg"], first["impact_histograms"]["speed_bin_m_per_s"]
+    fig, axes = plt.subplots(len(IMPACT_ZONES), 2, figsize=(13, 4.2 * len(IMPACT_ZONES)))
+    for row, (zone, title) in enumerate(IMPACT_ZONES):
+        n_speed = 0
         for name, m in study["models"].items():
-            ang, spd, n = wall_histograms(m["summary"], walls)
+            ang, spd, n = zone_histograms(m["summary"], zone)
+            n_speed = len(spd)
             if n == 0:
                 continue
             axes[row, 0].stairs(ang / ang.sum(), da * np.arange(len(ang) + 1), color=colors[name], lw=1.5,
@@ -707,10 +712,10 @@ def fig_impacts(study, figdir):
         axes[row, 1].set_xlabel(f"normal impact speed (m/s); the last bin holds all ≥ {ds * (n_speed - 1):g} m/s")
         axes[row, 1].set_ylabel(f"fraction per {ds:g} m/s bin")
         for ax in axes[row]:
-            ax.set_title(title)
+            ax.set_title(f"impacts {title}")
             ax.grid(alpha=0.3)
         axes[row, 1].legend(fontsize=8, title="model (impacts)", title_fontsize=8, loc="upper right")
-    fig.suptitle("Impact distributions after the warm-up, per wall model")
+    fig.suptitle("Impact distributions after the warm-up, per zone and wall model")
     fig.tight_layout()
     save(fig, figdir, "impacts.png")
 
