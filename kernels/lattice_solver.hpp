@@ -140,10 +140,22 @@ class LatticeSolver {
 
   // u_avg = mean of u over `steps` steps, sampled every `every` steps (field checked per sample).
   void average(long long steps, long long every = 1) {
+    start_average();
+    accumulate_average(steps, every, [] {});
+    finish_average();
+  }
+  // The same in parts, for a window whose length is decided on the way (spin_up in
+  // src/run/lattice_gas.hpp): u_avg holds the running sum until finish_average() divides it.
+  void start_average() {
     Kokkos::deep_copy(u_avg, Real(0));
+    average_samples_ = 0;
+  }
+  // Steps `steps` more, adding u to the sum every `every` steps and calling sampled() after each
+  // addition (u is then the sample).
+  template <class Sampled>
+  void accumulate_average(long long steps, long long every, const Sampled& sampled) {
     const auto ua = u_avg;
     const auto uu = u;
-    long long samples = 0;
     for (long long s = 0; s < steps; s += every) {
       step(std::min(every, steps - s));
       check();
@@ -152,9 +164,14 @@ class LatticeSolver {
       };
       Kokkos::parallel_for("spoutflow::lattice::average_accumulate",
                            Kokkos::RangePolicy<Exec>(exec_, 0, int(u.extent(0))), acc);
-      ++samples;
+      ++average_samples_;
+      sampled();
     }
-    const Real inv = samples > 0 ? Real(1) / Real(samples) : Real(0);
+    exec_.fence();
+  }
+  void finish_average() {
+    const auto ua = u_avg;
+    const Real inv = average_samples_ > 0 ? Real(1) / Real(average_samples_) : Real(0);
     auto scale = KOKKOS_LAMBDA(const int c) {
       for (int d = 0; d < 3; ++d) ua(c, d) *= inv;
     };
@@ -162,6 +179,7 @@ class LatticeSolver {
                          scale);
     exec_.fence();
   }
+  long long average_samples() const { return average_samples_; }
 
   LatticeFieldStats check() const {
     const Kokkos::View<const std::uint8_t*, memory_space> fl = geom.flags;
@@ -235,6 +253,7 @@ class LatticeSolver {
   TrtParams<Real> params_;
   bool forcing_ = false;
   long long steps_ = 0;
+  long long average_samples_ = 0;
 };
 
 }  // namespace spoutflow

@@ -5,7 +5,7 @@ include(Catch)
 add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_push.cpp test_impact_models.cpp
                test_wall_models_push.cpp test_io.cpp test_restart.cpp test_particle_sort.cpp test_sdf_grid.cpp test_statistics.cpp
                test_lattice.cpp test_lattice_exact.cpp test_lattice_run.cpp test_steady_state.cpp test_lattice_walls.cpp test_scene_setup.cpp test_messages.cpp
-               test_output_folder.cpp test_sweep.cpp test_one_pass.cpp test_fit.cpp test_drag_laws.cpp)
+               test_output_folder.cpp test_sweep.cpp test_one_pass.cpp test_fit.cpp test_drag_laws.cpp test_field_average.cpp)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)
 target_compile_definitions(spoutflow_tests PRIVATE SPOUTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # test_io.cpp reads checkpoints with the HDF5 C API itself, independently of H5In.

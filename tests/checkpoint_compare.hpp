@@ -1,5 +1,5 @@
 // checkpoint_compare.hpp: two checkpoints hold the same state, bit for bit (every dataset but the
-// wall-clock time): a restart's and a one-pass sweep's tests.
+// wall-clock times): a restart's and a one-pass sweep's tests.
 #pragma once
 #include <catch2/catch.hpp>
 
@@ -10,7 +10,7 @@
 
 namespace spoutflow {
 
-// Every dataset of the two checkpoints but the wall-clock time, byte for byte.
+// Every dataset of the two checkpoints but the wall-clock times, byte for byte.
 inline void require_same_state(const std::string& a, const std::string& b) {
   const H5In ia(a), ib(b);
   const std::string names = ia.attribute_string("spoutflow_datasets");
@@ -21,7 +21,7 @@ inline void require_same_state(const std::string& a, const std::string& b) {
     if (end == std::string::npos) end = names.size();
     const std::string n = names.substr(at, end - at);
     at = end + 1;
-    if (n == "state/wall_seconds") continue;
+    if (n == "state/wall_seconds" || n == "state/lattice/spinup/wall_seconds") continue;
     INFO(n);
     const std::string type = ia.element_type(n);
     REQUIRE(type == ib.element_type(n));

@@ -1,15 +1,18 @@
 // test_lattice_run.cpp: the lattice gas in whole runs: the frozen field saved and reused gives
 // the same particles, transient and two-way coupling run and differ, unstable or mismatched
-// setups are refused before anything runs.
+// setups are refused before anything runs, the frozen field's averaging window and its error.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "scene.hpp"
 #include "simulation.hpp"
+#include "snapshot.hpp"
+#include "summary.hpp"
 
 using namespace spoutflow;
 namespace fs = std::filesystem;
@@ -33,6 +36,12 @@ RunResult run(const Scene& s) {
   o.quiet = true;
   o.write_outputs = true;
   return run_scene(s, o);
+}
+
+std::string summary_text(const RunResult& r) {
+  std::ostringstream os;
+  print_summary(r, os);
+  return os.str();
 }
 
 std::string refusal(const Scene& s) {
@@ -132,4 +141,100 @@ TEST_CASE("An unstable lattice is refused before the run, naming tau and the rem
   CHECK(m.find("[lattice]") != std::string::npos);
   CHECK(m.find("tau = 0.5") != std::string::npos);
   CHECK(m.find("Set smagorinsky > 0") != std::string::npos);
+}
+
+TEST_CASE("The frozen field's window reports each zone's gas u_z with its uncertainty", "[lattice][run][field_average]") {
+  const fs::path root = fs::temp_directory_path() / "spoutflow-test-lattice-average";
+  fs::remove_all(root);
+  Scene s = small((root / "fixed").string());
+  s.count = 200;   // the gas is the subject here
+  s.steps = 20;
+  s.warmup = 0.005;
+  s.lattice.average_tolerance = 0.0;
+  validate_scene(s);
+  const RunResult a = run(s);
+  const GasAverage& w = a.gas_report.average;
+  REQUIRE(w.present);
+  const double dt = a.gas_report.dt;
+  const long long window = std::llround(s.lattice.average_time / dt);
+  CHECK(a.gas_report.average_steps == window);
+  CHECK(w.samples == (window + 4) / 5);   // a sample every 5 lattice steps
+  CHECK(w.time == Approx(double(window) * dt));
+  CHECK(w.restarts == 0);
+  CHECK_FALSE(w.met);   // no tolerance asked
+  REQUIRE(w.series.size() == std::size_t(w.samples) * gas_average_zones);
+  for (int z = 0; z < num_zones; ++z) {
+    INFO("zone " << zone_name(z));
+    // the mean of the samples' zone means is the zone mean of the averaged field the particles read
+    CHECK(w.zone_uz[z] == Approx(a.gas_report.zone_uz[z]).margin(1e-6));
+    double sum = 0.0;
+    for (std::int64_t k = 0; k < w.samples; ++k) sum += w.series[std::size_t(k) * gas_average_zones + z];
+    CHECK(sum / double(w.samples) == Approx(w.zone_uz[z]).margin(1e-12));
+    CHECK(w.valid[z] == 1);
+    CHECK(w.half_width[z] > 0.0);
+    CHECK(std::isfinite(w.half_width[z]));
+  }
+
+  // gas_field.h5 keeps the window; a run that reuses the field reports the file's
+  const GasFrame f = read_gas_frame((root / "fixed" / "gas_field.h5").string());
+  REQUIRE(f.average.present);
+  CHECK(f.average.zone_uz == w.zone_uz);
+  CHECK(f.average.half_width == w.half_width);
+  CHECK(f.average.drift == w.drift);
+  CHECK(f.average.correlated == w.correlated);
+  CHECK(f.average.series == w.series);
+  CHECK(f.average.samples == w.samples);
+  Scene reused = s;
+  reused.output_dir = (root / "reused").string();
+  reused.lattice.field_file = (root / "fixed" / "gas_field.h5").string();
+  const RunResult b = run(reused);
+  CHECK(b.gas_report.average.zone_uz == w.zone_uz);
+  CHECK(b.gas_report.average.half_width == w.half_width);
+
+  {   // a run continued from the checkpoint reports the window it started from
+    Scene longer = s;
+    longer.steps = 40;
+    RunOptions o;
+    o.quiet = true;
+    o.write_outputs = true;
+    o.restart_from = (root / "fixed" / "checkpoint.h5").string();
+    const RunResult c = run_scene(longer, o);
+    CHECK(c.restart_step == 20);
+    CHECK(c.gas_report.spinup_steps == a.gas_report.spinup_steps);
+    CHECK(c.gas_report.average_steps == a.gas_report.average_steps);
+    CHECK(c.gas_report.average.present);
+    CHECK(c.gas_report.average.zone_uz == w.zone_uz);
+    CHECK(c.gas_report.average.half_width == w.half_width);
+    CHECK(c.gas_report.average.drift == w.drift);
+    CHECK(c.gas_report.average.samples == w.samples);
+  }
+  {   // a tolerance no window meets: the window grows to average_time_max and says so
+    Scene cap = s;
+    cap.output_dir = (root / "cap").string();
+    cap.lattice.average_tolerance = 1e-6;
+    cap.lattice.average_time_max = 2.0 * s.lattice.average_time;
+    const RunResult c = run(cap);
+    const GasAverage& cw = c.gas_report.average;
+    CHECK(c.gas_report.average_steps == std::llround(cap.lattice.average_time_max / dt));
+    CHECK(cw.time + cw.restarted_time == Approx(double(c.gas_report.average_steps) * dt));
+    CHECK_FALSE(cw.met);
+    CHECK(summary_text(c).find("tolerance 1e-06 m/s: NOT met") != std::string::npos);
+  }
+  {   // a tolerance met: every zone's interval valid, uncorrelated and within it, and so its drift
+    Scene met = s;
+    met.output_dir = (root / "met").string();
+    met.lattice.average_tolerance = 0.5;
+    met.lattice.average_time_max = 10.0 * s.lattice.average_time;
+    const RunResult m = run(met);
+    const GasAverage& mw = m.gas_report.average;
+    std::printf("[field_average] 16 cells, tolerance 0.5 m/s: window %.4f s after %d restarts (%.4f s), tube %.3f +- %.3f m/s\n",
+                mw.time, mw.restarts, mw.restarted_time, mw.zone_uz[zone_tube], mw.half_width[zone_tube]);
+    REQUIRE(mw.met);
+    for (int z = 0; z < num_zones; ++z) {
+      CHECK(mw.half_width[z] <= 0.5);
+      CHECK(mw.drift[z] <= 0.5);
+      CHECK(mw.correlated[z] == 0);
+    }
+    CHECK(m.gas_report.average_steps <= std::llround(met.lattice.average_time_max / dt));
+  }
 }

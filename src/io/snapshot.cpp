@@ -125,6 +125,57 @@ ParticleFrame read_particle_frame(const std::string& path) {
   return f;
 }
 
+namespace {
+
+// A time-averaged field's window and per-zone uncertainty (field_average.hpp), with the field.
+void write_average(H5Out& out, const GasAverage& a) {
+  const auto ints = [](const std::array<int, gas_average_zones>& v) { return std::vector<std::int64_t>(v.begin(), v.end()); };
+  out.attribute("average_time", a.time);
+  out.attribute("average_samples", a.samples);
+  out.attribute("average_tolerance", a.tolerance);
+  out.attribute("average_met", std::int64_t(a.met ? 1 : 0));
+  out.attribute("average_restarts", std::int64_t(a.restarts));
+  out.attribute("average_restarted_time", a.restarted_time);
+  out.write("average/drift", std::vector<double>(a.drift.begin(), a.drift.end()));
+  out.write("average/zone_uz", std::vector<double>(a.zone_uz.begin(), a.zone_uz.end()));
+  out.write("average/half_width", std::vector<double>(a.half_width.begin(), a.half_width.end()));
+  out.write("average/batches", ints(a.batches));
+  out.write("average/correlated", ints(a.correlated));
+  out.write("average/valid", ints(a.valid));
+  out.attribute("average_sample_interval", a.sample_interval);
+  out.write("average/series_uz", a.series.data(), std::size_t(a.samples), std::size_t(gas_average_zones));
+}
+
+GasAverage read_average(const H5In& in) {
+  GasAverage a;
+  a.present = true;
+  a.time = in.attribute_double("average_time");
+  a.samples = in.attribute_int("average_samples");
+  a.tolerance = in.attribute_double("average_tolerance");
+  a.met = in.attribute_int("average_met") != 0;
+  a.restarts = int(in.attribute_int("average_restarts"));
+  a.restarted_time = in.attribute_double("average_restarted_time");
+  const auto drift = read_sized<double>(in, "average/drift", gas_average_zones);
+  const auto zone_uz = read_sized<double>(in, "average/zone_uz", gas_average_zones);
+  const auto half_width = read_sized<double>(in, "average/half_width", gas_average_zones);
+  const auto batches = read_sized<std::int64_t>(in, "average/batches", gas_average_zones);
+  const auto correlated = read_sized<std::int64_t>(in, "average/correlated", gas_average_zones);
+  const auto valid = read_sized<std::int64_t>(in, "average/valid", gas_average_zones);
+  a.sample_interval = in.attribute_double("average_sample_interval");
+  a.series = read_sized<double>(in, "average/series_uz", std::size_t(a.samples) * gas_average_zones);
+  for (int z = 0; z < gas_average_zones; ++z) {
+    a.zone_uz[z] = zone_uz[z];
+    a.half_width[z] = half_width[z];
+    a.drift[z] = drift[z];
+    a.batches[z] = int(batches[z]);
+    a.correlated[z] = int(correlated[z]);
+    a.valid[z] = int(valid[z]);
+  }
+  return a;
+}
+
+}  // namespace
+
 void write_gas_frame(const std::string& path, const GasFrame& f) {
   const std::size_t cells = std::size_t(f.nx) * std::size_t(f.ny) * std::size_t(f.nz);
   if (f.ux.size() != cells || f.uy.size() != cells || f.uz.size() != cells || f.solid.size() != cells)
@@ -144,6 +195,7 @@ void write_gas_frame(const std::string& path, const GasFrame& f) {
   out.write("gas/uy", f.uy);
   out.write("gas/uz", f.uz);
   out.write("gas/solid", f.solid);
+  if (f.average.present) write_average(out, f.average);
   out.commit();
 }
 
@@ -156,6 +208,7 @@ GasFrame read_gas_frame(const std::string& path) {
   f.uy = read_sized<double>(in, "gas/uy", cells);
   f.uz = read_sized<double>(in, "gas/uz", cells);
   f.solid = read_sized<std::uint8_t>(in, "gas/solid", cells);
+  if (in.has("average/zone_uz")) f.average = read_average(in);
   return f;
 }
 

@@ -4,8 +4,11 @@
 // Files: <out>/snapshots/particles_<step>.h5 with /particles/{x,y,z,vx,vy,vz} (float64, m and
 // m/s), /particles/{id} (int64), /particles/{zone,last_wall} (int8; last_wall -1 = none) and root
 // attributes time (s) and step; <out>/snapshots/gas_<step>.h5 with /gas/{ux,uy,uz} (float64, m/s,
-// cell-centred, x fastest) and /gas/solid (uint8) on a uniform grid; <out>/particles.xdmf and
-// <out>/gas.xdmf list them. Every file is written atomically.
+// cell-centred, x fastest) and /gas/solid (uint8) on a uniform grid (a time-averaged field adds
+// /average/{zone_uz,half_width,drift} (float64, m/s), /average/{batches,correlated,valid} (int64),
+// one value per zone, /average/series_uz (samples x zones, m/s) and root attributes
+// average_{time,samples,sample_interval,tolerance,met,restarts,restarted_time}); <out>/particles.xdmf
+// and <out>/gas.xdmf list them. Every file is written atomically.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -14,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "field_average.hpp"
 #include "particle_store.hpp"
 #include "spout_bed.hpp"
 
@@ -37,6 +41,7 @@ struct GasFrame {
   double dx = 0.0;                  // m
   std::vector<double> ux, uy, uz;   // m/s
   std::vector<std::uint8_t> solid;  // 1 in walls
+  GasAverage average;               // a time-averaged field's window and uncertainty (/average)
 };
 
 void write_particle_frame(const std::string& path, const ParticleFrame& f);

@@ -156,6 +156,60 @@ std::string aligned_right(const std::string& text, std::size_t width) {
 std::string dash(std::size_t width) { return aligned_right("\u2014", width); }
 
 // Mean passes per particle from the passes-per-particle histogram.
+// The frozen field's averaging window: per zone, the gas u_z and its 95 % half-width.
+std::string average_json(const GasAverage& a) {
+  if (!a.present) return "null";
+  std::ostringstream o;
+  o << "{\"window_s\": " << num(a.time) << ", \"samples\": " << a.samples << ", \"sample_interval_s\": "
+    << num(a.sample_interval) << ", \"tolerance_m_per_s\": " << num(a.tolerance) << ", \"tolerance_met\": "
+    << boolean(a.met) << ", \"restarts\": " << a.restarts << ", \"restarted_s\": " << num(a.restarted_time)
+    << ", \"zones\": {";
+  for (int z = 0; z < gas_average_zones; ++z)
+    o << (z ? ", " : "") << quoted(zone_name(z)) << ": {\"gas_uz_m_per_s\": " << num(a.zone_uz[z])
+      << ", \"half_width_95_m_per_s\": " << num(a.half_width[z]) << ", \"drift_m_per_s\": " << num(a.drift[z])
+      << ", \"batches\": " << a.batches[z]
+      << ", \"interval_valid\": " << boolean(a.valid[z] != 0)
+      << ", \"batches_correlated\": " << boolean(a.correlated[z] != 0) << "}";
+  o << "}}";
+  return o.str();
+}
+
+// The same as lines of the summary, with what the tolerance came to.
+std::string average_text(const GasAverage& a) {
+  if (!a.present) return "";
+  std::ostringstream o;
+  char line[256];
+  std::snprintf(line, sizeof line, "     averaged %.3g s (%lld samples)", a.time, (long long)a.samples);
+  o << line;
+  if (a.restarts > 0) {
+    std::snprintf(line, sizeof line, ", after %d window%s given up (%.3g s) while the gas still drifted", a.restarts,
+                  a.restarts == 1 ? "" : "s", a.restarted_time);
+    o << line;
+  }
+  o << "\n     gas u_z and 95 % half-width, m/s:";
+  bool correlated = false;
+  for (int z = 0; z < gas_average_zones; ++z) {
+    std::snprintf(line, sizeof line, " %s %+.3f +- %.3f%s", zone_name(z), a.zone_uz[z], a.half_width[z],
+                  a.valid[z] ? (a.correlated[z] ? "*" : "") : " (too few samples)");
+    o << line << (z + 1 < gas_average_zones ? "," : "\n");
+    correlated = correlated || a.correlated[z];
+  }
+  if (correlated) o << "     (* batch means still correlated: that interval is too narrow; average longer)\n";
+  const int d = a.drifting();
+  std::snprintf(line, sizeof line, "     drift (the mean's move when MSER-5 cuts the window's start): %.3g m/s at most (%s)%s\n",
+                a.drift[d], zone_name(d),
+                a.tolerance <= 0 && a.drift[d] > a.half_width[d]
+                    ? ": more than its interval, lengthen lattice.spinup_time or set lattice.average_tolerance"
+                    : "");
+  o << line;
+  if (a.tolerance > 0) {
+    std::snprintf(line, sizeof line, "     tolerance %.3g m/s: %s\n", a.tolerance,
+                  a.met ? "met" : "NOT met by lattice.average_time_max (raise it, or loosen lattice.average_tolerance)");
+    o << line;
+  }
+  return o.str();
+}
+
 double mean_passes(const CirculationResult& c) {
   double n = 0, sum = 0;
   for (std::size_t k = 0; k < c.passes_per_particle.size(); ++k) {
@@ -233,7 +287,8 @@ std::string summary_json(const RunResult& r) {
       << ", \"spinup_steps\": " << g.spinup_steps << ", \"average_steps\": " << g.average_steps
       << ", \"converged\": " << (g.converged ? "true" : "false") << ", \"residual\": " << num(g.residual)
       << ", \"spinup_wall_s\": " << num(g.spinup_seconds) << ", \"spinup_mlups\": " << num(g.mlups)
-      << ", \"field_file\": " << quoted(g.field_from) << ",\n    \"inlet_flow_m3_per_s\": {\"nozzle_specified\": "
+      << ", \"field_file\": " << quoted(g.field_from) << ",\n    \"average\": " << average_json(g.average)
+      << ",\n    \"inlet_flow_m3_per_s\": {\"nozzle_specified\": "
       << num(g.nozzle_flow_specified) << ", \"nozzle_delivered\": " << num(g.nozzle_flow_delivered)
       << ", \"nozzle_velocity_scale\": " << num(g.nozzle_scale) << ", \"distributor_specified\": "
       << num(g.distributor_flow_specified) << ", \"distributor_delivered\": " << num(g.distributor_flow_delivered)
@@ -467,7 +522,7 @@ void print_summary(const RunResult& r, std::ostream& os) {
                   (long long)g.spinup_steps, g.converged ? " (steady)" : "", g.spinup_seconds, g.mlups,
                   g.average_steps > 0 ? ", then averaged" : "",
                   g.field_from.empty() ? "" : (", field from " + g.field_from).c_str());
-    os << line;
+    os << line << average_text(g.average);
     std::snprintf(line, sizeof line,
                   "     inflow: nozzle %.4g m^3/s (specified %.4g, velocity x %.4f), distributor %.4g m^3/s "
                   "(specified %.4g, x %.4f)\n\n",

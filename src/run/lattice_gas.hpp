@@ -13,9 +13,11 @@
 #include "lattice_geometry.hpp"
 #include "lattice_solver.hpp"
 #include "lattice_units.hpp"
+#include "lattice_zone_means.hpp"
 #include "particle_store.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
+#include "field_average.hpp"
 #include "snapshot.hpp"
 
 namespace spoutflow {
@@ -40,7 +42,13 @@ struct SceneLattice {
   LatticeDims dims;
   double origin[3] = {0, 0, 0};
   std::optional<LatticeForceDeposit<Real, Mem>> deposit;   // two-way coupling
+  LatticeZoneMeans<Mem> zone_means;                  // which zone's gas each cell is in
   GasReport report;
+
+  // Gas u_z over each zone's gas cells of the field the particles read, m/s.
+  std::array<double, num_zones> zone_uz() const {
+    return zone_means(Exec(), gas.vel, setup.units.velocity_to_physical());   // |u| < 1 in lattice units
+  }
 
   // Copies the solver's current (or averaged) velocity into the sampler, in m/s.
   void refresh(bool averaged) {
@@ -67,6 +75,7 @@ struct SceneLattice {
     f.nz = dims.nz;
     f.dx = setup.units.dx;
     f.origin = {origin[0], origin[1], origin[2]};
+    f.average = report.average;
     const auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), gas.vel);
     const auto fl = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), flags);
     const std::size_t n = std::size_t(dims.ncell());
@@ -99,6 +108,7 @@ SceneLattice<Real, Interp, Exec> make_scene_lattice(const Scene& s) {
   LatticeOptions opt;
   opt.interpolated_bounce_back = s.lattice.bounce_back == BounceBack::interpolated;
   L.solver.emplace(geom, L.setup.units, opt);
+  L.zone_means = make_lattice_zone_means<Mem>(bed, geom.dims, geom.origin, geom.dx, geom.flags);
   // the draft-tube wall is thinner than a cell: no stencil reaches across it (lattice_stencil.hpp)
   const auto occ = TubeOcclusion<Real>::of(bed, geom.dx);
   L.gas = make_gas_lattice<Interp>(L.solver->exec(), geom.dims, geom.origin, geom.dx, geom.flags, L.solver->u,
@@ -133,14 +143,56 @@ SceneLattice<Real, Interp, Exec> make_scene_lattice(const Scene& s) {
   return L;
 }
 
-// Spin-up: run to the steady tolerance or spinup_time, then (frozen) average over average_time.
+// The frozen field's averaging window (WindowRule, field_average.hpp): lattice.average_time,
+// then, with a tolerance, a quarter of it more at a time until every zone's gas u_z meets it, or
+// until average_time_max; a window still drifting by more than the tolerance starts again. A
+// sample every `every` lattice steps; returns the steps after the spin-up.
+template <class Real, class Interp, class Exec>
+long long average_field(SceneLattice<Real, Interp, Exec>& L, const Scene& s, long long every = 5) {
+  const double dt = L.setup.units.dt;
+  WindowRule rule;
+  rule.tolerance = s.lattice.average_tolerance;
+  rule.first = std::llround(s.lattice.average_time / dt);
+  rule.last = rule.tolerance > 0 ? std::max(rule.first, std::llround(s.lattice.average_time_max / dt)) : rule.first;
+  rule.more = std::max(every, rule.first / 4 / every * every);
+  const double scale = L.setup.units.velocity_to_physical();
+  ZoneGasSeries series;
+  auto sampled = [&] {
+    std::array<double, num_zones> m = L.zone_means(L.solver->exec(), L.solver->u, 1.0);
+    for (double& v : m) v *= scale;
+    series.add(m);
+  };
+  L.solver->start_average();
+  long long used = 0, window = 0;
+  int restarts = 0;
+  for (;;) {
+    const long long n = rule.chunk(window, used);
+    L.solver->accumulate_average(n, every, sampled);
+    used += n;
+    window += n;
+    L.report.average = series.summary(double(window) * dt, rule.tolerance);
+    const WindowRule::Next next = rule.next(L.report.average, used);
+    if (next == WindowRule::done) break;
+    if (next == WindowRule::restart) {
+      L.solver->start_average();
+      series.clear();
+      window = 0;
+      ++restarts;
+    }
+  }
+  L.report.average.restarts = restarts;
+  L.report.average.restarted_time = double(used - window) * dt;
+  L.solver->finish_average();
+  return used;
+}
+
+// Spin-up: run to the steady tolerance or spinup_time, then (frozen) average (average_field).
 // Throws SceneError when the field fails its check (non-finite, Mach, density) on the way.
 template <class Real, class Interp, class Exec>
 void spin_up(SceneLattice<Real, Interp, Exec>& L, const Scene& s) {
   const double dt = L.setup.units.dt;
   const long long spin = std::llround(s.lattice.spinup_time / dt);
-  const bool frozen = s.lattice.coupling == Coupling::frozen;
-  const long long avg = frozen ? std::llround(s.lattice.average_time / dt) : 0;
+  const bool average = s.lattice.coupling == Coupling::frozen && std::llround(s.lattice.average_time / dt) > 0;
   Kokkos::Timer timer;
   try {
     if (spin > 0) {
@@ -149,16 +201,15 @@ void spin_up(SceneLattice<Real, Interp, Exec>& L, const Scene& s) {
       L.report.converged = st.converged;
       L.report.residual = st.residual;
     }
-    if (avg > 0) L.solver->average(avg, 5);
-    L.report.average_steps = avg;
+    L.report.average_steps = average ? average_field(L, s) : 0;
   } catch (const std::exception& e) {
     throw SceneError(s.source + ": [lattice] the gas field failed during spin-up: " + e.what() +
                      " (lower lattice.mach_limit, raise lattice.smagorinsky or refine lattice.cells_across)");
   }
   L.report.spinup_seconds = timer.seconds();
-  const double updates = double(L.report.spinup_steps + avg) * double(L.dims.ncell());
+  const double updates = double(L.report.spinup_steps + L.report.average_steps) * double(L.dims.ncell());
   L.report.mlups = L.report.spinup_seconds > 0 ? updates / L.report.spinup_seconds * 1e-6 : 0.0;
-  L.refresh(avg > 0);
+  L.refresh(average);
 }
 
 // A frozen field read from gas_field.h5 instead of solved; refused when it is not this lattice.
@@ -181,6 +232,7 @@ void load_field(SceneLattice<Real, Interp, Exec>& L, const Scene& s) {
   }
   Kokkos::deep_copy(L.gas.vel, h);
   L.report.field_from = s.lattice.field_file;
+  L.report.average = f.average;
 }
 
 }  // namespace spoutflow

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "field_average.hpp"
 #include "scene.hpp"
 
 namespace spoutflow {
@@ -108,6 +109,7 @@ struct GasReport {
   double residual = 0, spinup_seconds = 0, mlups = 0;
   std::string field_from;            // the file a reused field came from
   std::array<double, 4> zone_uz{};   // m/s, gas u_z averaged over the zone's volume
+  GasAverage average;                // the frozen field's averaging window and its uncertainty per zone
   // The inlets' flows, m^3/s: specified (velocity x nominal area), delivered by the lattice's
   // inlet links, and the velocity scale that makes them equal (LatticeInletFlows).
   double nozzle_flow_specified = 0, nozzle_flow_delivered = 0, nozzle_scale = 1;

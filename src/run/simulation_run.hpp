@@ -41,6 +41,41 @@ using Mem = Exec::memory_space;
 // No lattice: the analytic (or quiescent) gas field.
 struct NoLattice {};
 
+// The lattice's spin-up numbers and averaging window (the summary's lattice lines), which a
+// restarted run does not recompute (the window's series stays in gas_field.h5).
+template <class Archive>
+void visit_spinup(Archive& ar, GasReport& g) {
+  GasAverage& a = g.average;
+  std::int64_t flags[3] = {g.converged, a.present, a.met};
+  ar.io_array("lattice/spinup/flags", flags, 3);
+  g.converged = flags[0] != 0;
+  a.present = flags[1] != 0;
+  a.met = flags[2] != 0;
+  double reals[5] = {g.residual, a.time, a.tolerance, a.sample_interval, a.restarted_time};
+  ar.io_array("lattice/spinup/reals", reals, 5);
+  g.residual = reals[0];
+  a.time = reals[1];
+  a.tolerance = reals[2];
+  a.sample_interval = reals[3];
+  a.restarted_time = reals[4];
+  double wall[2] = {g.spinup_seconds, g.mlups};   // wall-clock numbers, like state/wall_seconds
+  ar.io_array("lattice/spinup/wall_seconds", wall, 2);
+  g.spinup_seconds = wall[0];
+  g.mlups = wall[1];
+  std::int64_t steps[4] = {g.spinup_steps, g.average_steps, a.samples, a.restarts};
+  ar.io_array("lattice/spinup/steps", steps, 4);
+  g.spinup_steps = steps[0];
+  g.average_steps = steps[1];
+  a.samples = steps[2];
+  a.restarts = int(steps[3]);
+  ar.io_array("lattice/average/zone_uz", a.zone_uz.data(), a.zone_uz.size());
+  ar.io_array("lattice/average/half_width", a.half_width.data(), a.half_width.size());
+  ar.io_array("lattice/average/drift", a.drift.data(), a.drift.size());
+  ar.io_array("lattice/average/batches", a.batches.data(), a.batches.size());
+  ar.io_array("lattice/average/correlated", a.correlated.data(), a.correlated.size());
+  ar.io_array("lattice/average/valid", a.valid.data(), a.valid.size());
+}
+
 // The whole state of a run, for checkpoints: saving and restoring both pass through here. The
 // particle RNG is counter-based (seed, id, step), so the step is its whole state.
 template <class Archive, class Real, class Mem, class Lattice>
@@ -62,6 +97,7 @@ void visit_state(Archive& ar, const ParticleStore<Real, Mem>& p, const RunStatis
       ar.io_scalar("lattice/steps", steps);
       sol.set_steps(steps);
       ar.io("lattice/sampler", lat->gas.vel);
+      visit_spinup(ar, lat->report);
     }
   }
 }
@@ -86,20 +122,20 @@ const SpoutBed<Real>& analytic_of(const SpoutBed<Real>& b) { return b; }
 template <class Real>
 const SpoutBed<Real>& analytic_of(const BakedBed<Real>& b) { return b.analytic; }
 
-// Gas u_z averaged over each zone's gas volume, from the field the particles read, on the
-// lattice's cells or (analytic gas) on a grid of the same spacing.
-template <class GasHost>
-std::array<double, 4> zone_gas_uz(const Scene& s, double h, const GasHost& u_at) {
+// The analytic gas's u_z averaged over each zone's gas volume, on a grid of the lattice's spacing
+// (the lattice gas's: SceneLattice::zone_uz, on its cells).
+inline std::array<double, 4> analytic_zone_gas_uz(const Scene& s) {
   const SpoutBed<double> bed(s.geometry);
-  const double R = 0.5 * s.geometry.vessel_diameter;
+  const SpoutGas<double> gas(gas_params(s));
+  const double R = 0.5 * s.geometry.vessel_diameter, h = s.geometry.vessel_diameter / double(s.lattice.cells_across);
   double sum[num_zones] = {}, n[num_zones] = {};
   for (double z = 0.5 * h; z < s.geometry.vessel_height; z += h)
     for (double y = -R + 0.5 * h; y < R; y += h)
       for (double x = -R + 0.5 * h; x < R; x += h) {
         const Vec3<double> p{x, y, z};
-        if (bed.phi(p) <= 0.0) continue;
-        const int zn = bed.zone(p);
-        sum[zn] += u_at(p);
+        const int zn = gas_zone(bed, p);
+        if (zn < 0) continue;
+        sum[zn] += gas.velocity(p).z;
         n[zn] += 1;
       }
   std::array<double, 4> out{};
@@ -205,16 +241,9 @@ void finish_result(const Scene& s, const ParticleStore<Real>& p, const RunStatis
   res.wall_violations = count_wall_violations(exec, p, bed);
   if constexpr (!std::is_same_v<Lattice, NoLattice>) {
     res.gas_report = lat->report;
-    const GasFrame f = lat->frame(nsteps, res.simulated_time);
-    const double h = f.dx;
-    res.gas_report.zone_uz = zone_gas_uz(s, h, [&f, h](const Vec3<double>& x) {
-      const int i = int((x.x - f.origin[0]) / h), j = int((x.y - f.origin[1]) / h), k = int((x.z - f.origin[2]) / h);
-      return f.uz[std::size_t(i) + std::size_t(f.nx) * (std::size_t(j) + std::size_t(f.ny) * std::size_t(k))];
-    });
+    res.gas_report.zone_uz = lat->zone_uz();
   } else {
-    const SpoutGas<double> g(gas_params(s));
-    res.gas_report.zone_uz = zone_gas_uz(s, s.geometry.vessel_diameter / double(s.lattice.cells_across),
-                                         [&g](const Vec3<double>& x) { return g.velocity(x).z; });
+    res.gas_report.zone_uz = analytic_zone_gas_uz(s);
   }
 }
 

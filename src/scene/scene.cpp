@@ -595,7 +595,15 @@ const std::vector<Section>& schema() {
              real("steady_tolerance", between(0.0, 1.0), "", SCENE_FIELD(lattice.steady_tolerance))
                  .means("the spin-up stops early when max|du| / max|u| over a check falls below this"),
              real("average_time", between(0.0, 100.0), "s", SCENE_FIELD(lattice.average_time))
-                 .means("frozen coupling: time over which the field is averaged after the spin-up"),
+                 .means("frozen coupling: time over which the field is averaged after the spin-up (the shortest window "
+                        "when average_tolerance is set)"),
+             real("average_tolerance", between(0.0, 10.0), "m/s", SCENE_FIELD(lattice.average_tolerance))
+                 .means("frozen coupling: the window grows (in steps of average_time / 4, up to average_time_max) until "
+                        "the 95 % batch-means half-width of every zone's gas u_z is at most this; 0: the window is "
+                        "average_time"),
+             real("average_time_max", between(0.0, 100.0), "s", SCENE_FIELD(lattice.average_time_max))
+                 .means("frozen coupling: the longest averaging window average_tolerance may take (the run goes on, "
+                        "and says so, when the tolerance is not met by then)"),
              absent_means(std::string(), path("field_file", SCENE_FIELD(lattice.field_file)))
                  .means("a saved gas field (an earlier run's gas_field.h5; relative to the folder of the file that sets "
                         "it) used instead of the spin-up, frozen only; unset: solve"),
@@ -1173,6 +1181,14 @@ void check_across_keys(const Scene& s, const Report& report) {
   if (s.gas == GasKind::lattice && !s.lattice.field_file.empty())
     rule.require(s.lattice.coupling == Coupling::frozen, {"lattice.field_file", "lattice.coupling"},
                  "a saved field can only be used frozen (coupling = \"frozen\")");
+  if (s.lattice.average_tolerance > 0.0) {
+    rule.require(s.lattice.average_time > 0.0, {"lattice.average_tolerance", "lattice.average_time"},
+                 "a tolerance on the averaged field needs a window to start from: average_time > 0");
+    rule.require(s.lattice.average_time_max >= s.lattice.average_time,
+                 {"lattice.average_time_max", "lattice.average_time"},
+                 "average_time_max (the longest window) must be >= average_time (the shortest), here " +
+                     number(s.lattice.average_time) + " s");
+  }
   // [statistics]: the tracking arrays hold step numbers in 32 bits.
   rule.require(!s.statistics.tracking || s.total_steps() < 2147483647,
                {"statistics.tracking", "run.steps", "run.duration", "run.dt"},
