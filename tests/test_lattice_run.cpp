@@ -230,7 +230,10 @@ TEST_CASE("The frozen field's window reports each zone's gas u_z with its uncert
     std::printf("[field_average] 16 cells, tolerance 0.5 m/s: window %.4f s after %d restarts (%.4f s), tube %.3f +- %.3f m/s\n",
                 mw.time, mw.restarts, mw.restarted_time, mw.zone_uz[zone_tube], mw.half_width[zone_tube]);
     REQUIRE(mw.met);
+    CHECK(mw.restarts > 0);   // the 0.02 s spin-up leaves the gas drifting
     for (int z = 0; z < num_zones; ++z) {
+      // the field the particles read is the mean of the last window only
+      CHECK(mw.zone_uz[z] == Approx(m.gas_report.zone_uz[z]).margin(1e-6));
       CHECK(mw.half_width[z] <= 0.5);
       CHECK(mw.drift[z] <= 0.5);
       CHECK(mw.correlated[z] == 0);

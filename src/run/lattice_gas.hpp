@@ -174,7 +174,7 @@ long long average_field(SceneLattice<Real, Interp, Exec>& L, const Scene& s, lon
     const WindowRule::Next next = rule.next(L.report.average, used);
     if (next == WindowRule::done) break;
     if (next == WindowRule::restart) {
-      L.solver->start_average();
+      L.solver->start_average();   // the given-up window leaves the mean
       series.clear();
       window = 0;
       ++restarts;
