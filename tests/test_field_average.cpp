@@ -47,7 +47,7 @@ TEST_CASE("The averaging window's 95 % intervals cover the true zone means 95 % 
   int covered = 0, tried = 0;
   double hw_sum = 0.0;
   for (int rep = 0; rep < 400; ++rep) {
-    const GasAverage a = ar1_series(rng, n, 0.0, sigma, zone_mu).summary(1.0, 0.0);
+    const GasAverage a = ar1_series(rng, n, 0.0, sigma, zone_mu).summary(1.0, 1e-4, 0.0);
     for (int z = 0; z < gas_average_zones; ++z) {
       REQUIRE(a.valid[z] == 1);
       covered += std::abs(a.zone_uz[z] - zone_mu[z]) <= a.half_width[z] ? 1 : 0;
@@ -67,16 +67,17 @@ TEST_CASE("The averaging window's 95 % intervals cover the true zone means 95 % 
 
 TEST_CASE("A tolerance is met only by valid, uncorrelated intervals no wider than it", "[field_average]") {
   std::mt19937_64 rng(7);
-  const GasAverage iid = ar1_series(rng, 600, 0.0, 0.1, zone_mu).summary(0.5, 0.0);
+  const GasAverage iid = ar1_series(rng, 600, 0.0, 0.1, zone_mu).summary(0.5, 1e-4, 0.0);
   const double widest = iid.half_width[iid.widest()];
   for (int z = 0; z < gas_average_zones; ++z) CHECK(iid.half_width[z] <= widest);
   CHECK_FALSE(iid.met);   // tolerance 0: no tolerance asked, none met
   std::mt19937_64 again(7);
   const ZoneGasSeries same = ar1_series(again, 600, 0.0, 0.1, zone_mu);
-  CHECK(same.summary(0.5, 1.01 * widest).met);
-  CHECK_FALSE(same.summary(0.5, 0.99 * widest).met);
-  CHECK(same.summary(0.5, 1.0).time == 0.5);
-  CHECK(same.summary(0.5, 1.0).samples == 600);
+  CHECK(same.summary(0.5, 1e-4, 1.01 * widest).met);
+  CHECK_FALSE(same.summary(0.5, 1e-4, 0.99 * widest).met);
+  CHECK(same.summary(0.5, 1e-4, 1.0).time == 0.5);
+  CHECK(same.summary(0.5, 1e-4, 1.0).samples == 600);
+  CHECK(same.summary(0.5, 1e-4, 1.0).sample_interval == 1e-4);
 
   SECTION("a field still swinging over the window (half of one slow oscillation): flagged, never met") {
     ZoneGasSeries slow;
@@ -85,7 +86,7 @@ TEST_CASE("A tolerance is met only by valid, uncorrelated intervals no wider tha
       for (double& v : sample) v += 0.1 * std::sin(3.14159265358979323846 * k / 300.0);
       slow.add(sample);
     }
-    const GasAverage a = slow.summary(0.5, 10.0);   // a tolerance far wider than any interval here
+    const GasAverage a = slow.summary(0.5, 1e-4, 10.0);   // a tolerance far wider than any interval here
     for (int z = 0; z < gas_average_zones; ++z) {
       CHECK(a.valid[z] == 1);
       CHECK(a.correlated[z] == 1);
@@ -94,8 +95,13 @@ TEST_CASE("A tolerance is met only by valid, uncorrelated intervals no wider tha
     }
     CHECK_FALSE(a.met);
   }
+  SECTION("15 samples give intervals but no drift (MSER-5 needs 20): no tolerance is met") {
+    const GasAverage a = ar1_series(rng, 15, 0.0, 0.1, zone_mu).summary(0.01, 1e-4, 10.0);
+    for (int z = 0; z < gas_average_zones; ++z) CHECK(a.valid[z] == 1);
+    CHECK_FALSE(a.met);
+  }
   SECTION("fewer than 10 samples give no interval") {
-    const GasAverage a = ar1_series(rng, 9, 0.0, 0.1, zone_mu).summary(0.01, 10.0);
+    const GasAverage a = ar1_series(rng, 9, 0.0, 0.1, zone_mu).summary(0.01, 1e-4, 10.0);
     for (int z = 0; z < gas_average_zones; ++z) {
       CHECK(a.valid[z] == 0);
       CHECK(a.half_width[z] == 0.0);
@@ -168,7 +174,7 @@ TEST_CASE("A window that starts in the start-up transient reports its drift", "[
     }
     s.add(sample);
   }
-  const GasAverage a = s.summary(0.2, 0.01);
+  const GasAverage a = s.summary(0.2, 1e-4, 0.01);
   for (int z = 0; z < gas_average_zones; ++z) {
     INFO("zone " << z << " bias of the whole window's mean " << bias[z]);
     // the cut removes the transient all but its noise-level tail: the drift is the bias
@@ -180,7 +186,7 @@ TEST_CASE("A window that starts in the start-up transient reports its drift", "[
 
   SECTION("a steady window's drift is within its noise") {
     std::mt19937_64 r2(12);
-    const GasAverage steady = ar1_series(r2, 2000, 0.9, 0.01, zone_mu).summary(0.2, 0.0);
+    const GasAverage steady = ar1_series(r2, 2000, 0.9, 0.01, zone_mu).summary(0.2, 1e-4, 0.0);
     for (int z = 0; z < gas_average_zones; ++z) CHECK(steady.drift[z] <= steady.half_width[z]);
   }
 }
@@ -196,15 +202,18 @@ TEST_CASE("The averaging window grows, restarts while drifting, and stops at its
   CHECK(rule.chunk(0, 0) == 1000);
   CHECK(rule.chunk(1000, 1000) == 250);
   CHECK(rule.chunk(1000, 3900) == 100);   // never past the cap
-  CHECK(rule.next(a, 1000) == WindowRule::grow);
+  CHECK(rule.next(a, false, 1000) == WindowRule::grow);
   a.drift = {0.0, 0.03, 0.0, 0.0};
-  CHECK(rule.next(a, 1000) == WindowRule::restart);
-  CHECK(rule.next(a, 3000) == WindowRule::restart);   // a whole first window still fits
-  CHECK(rule.next(a, 3001) == WindowRule::grow);      // it would not: keep what there is
-  CHECK(rule.next(a, 4000) == WindowRule::done);      // the cap
+  CHECK(rule.next(a, false, 1000) == WindowRule::restart);
+  CHECK(rule.next(a, false, 3000) == WindowRule::restart);   // a whole first window still fits
+  CHECK(rule.next(a, false, 3001) == WindowRule::grow);      // it would not: keep what there is
+  CHECK(rule.next(a, false, 4000) == WindowRule::done);      // the cap
   a.met = true;
-  CHECK(rule.next(a, 1000) == WindowRule::done);
+  a.drift = {};
+  CHECK(rule.next(a, false, 1000) == WindowRule::grow);      // met once: one more check
+  CHECK(rule.next(a, true, 1250) == WindowRule::done);       // met twice in a row
+  CHECK(rule.next(a, false, 4000) == WindowRule::done);      // met at the cap
   rule.tolerance = 0.0;
   a.met = false;
-  CHECK(rule.next(a, 1000) == WindowRule::done);      // no tolerance: one window of `first`
+  CHECK(rule.next(a, false, 1000) == WindowRule::done);      // no tolerance: one window of `first`
 }

@@ -155,14 +155,13 @@ std::string aligned_right(const std::string& text, std::size_t width) {
 // "—" (U+2014) for a value that does not exist, such as the mean velocity of an empty zone.
 std::string dash(std::size_t width) { return aligned_right("\u2014", width); }
 
-// Mean passes per particle from the passes-per-particle histogram.
 // The frozen field's averaging window: per zone, the gas u_z and its 95 % half-width.
 std::string average_json(const GasAverage& a) {
   if (!a.present) return "null";
   std::ostringstream o;
   o << "{\"window_s\": " << num(a.time) << ", \"samples\": " << a.samples << ", \"sample_interval_s\": "
     << num(a.sample_interval) << ", \"tolerance_m_per_s\": " << num(a.tolerance) << ", \"tolerance_met\": "
-    << boolean(a.met) << ", \"restarts\": " << a.restarts << ", \"restarted_s\": " << num(a.restarted_time)
+    << (a.tolerance > 0 ? boolean(a.met) : "null") << ", \"restarts\": " << a.restarts << ", \"restarted_s\": " << num(a.restarted_time)
     << ", \"zones\": {";
   for (int z = 0; z < gas_average_zones; ++z)
     o << (z ? ", " : "") << quoted(zone_name(z)) << ": {\"gas_uz_m_per_s\": " << num(a.zone_uz[z])
@@ -210,6 +209,7 @@ std::string average_text(const GasAverage& a) {
   return o.str();
 }
 
+// Mean passes per particle from the passes-per-particle histogram.
 double mean_passes(const CirculationResult& c) {
   double n = 0, sum = 0;
   for (std::size_t k = 0; k < c.passes_per_particle.size(); ++k) {

@@ -15,6 +15,7 @@
 #include "lattice_units.hpp"
 #include "lattice_zone_means.hpp"
 #include "particle_store.hpp"
+#include "progress.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
 #include "field_average.hpp"
@@ -146,14 +147,17 @@ SceneLattice<Real, Interp, Exec> make_scene_lattice(const Scene& s) {
 // The frozen field's averaging window (WindowRule, field_average.hpp): lattice.average_time,
 // then, with a tolerance, a quarter of it more at a time until every zone's gas u_z meets it, or
 // until average_time_max; a window still drifting by more than the tolerance starts again. A
-// sample every `every` lattice steps; returns the steps after the spin-up.
+// sample every `every` lattice steps (every window a whole number of them, so the samples are
+// evenly spaced); returns the steps after the spin-up.
 template <class Real, class Interp, class Exec>
-long long average_field(SceneLattice<Real, Interp, Exec>& L, const Scene& s, long long every = 5) {
+long long average_field(SceneLattice<Real, Interp, Exec>& L, const Scene& s, AverageProgress& progress,
+                        long long every = 5) {
   const double dt = L.setup.units.dt;
   WindowRule rule;
   rule.tolerance = s.lattice.average_tolerance;
-  rule.first = std::llround(s.lattice.average_time / dt);
-  rule.last = rule.tolerance > 0 ? std::max(rule.first, std::llround(s.lattice.average_time_max / dt)) : rule.first;
+  rule.first = (std::llround(s.lattice.average_time / dt) + every - 1) / every * every;
+  rule.last = rule.tolerance > 0 ? std::max(rule.first, std::llround(s.lattice.average_time_max / dt) / every * every)
+                                 : rule.first;
   rule.more = std::max(every, rule.first / 4 / every * every);
   const double scale = L.setup.units.velocity_to_physical();
   ZoneGasSeries series;
@@ -165,18 +169,23 @@ long long average_field(SceneLattice<Real, Interp, Exec>& L, const Scene& s, lon
   L.solver->start_average();
   long long used = 0, window = 0;
   int restarts = 0;
+  bool met_before = false;
   for (;;) {
     const long long n = rule.chunk(window, used);
     L.solver->accumulate_average(n, every, sampled);
     used += n;
     window += n;
-    L.report.average = series.summary(double(window) * dt, rule.tolerance);
-    const WindowRule::Next next = rule.next(L.report.average, used);
+    GasAverage& a = L.report.average;
+    a = series.summary(double(window) * dt, double(every) * dt, rule.tolerance);
+    const WindowRule::Next next = rule.next(a, met_before, used);
+    progress.update(a, double(used) * dt, next == WindowRule::restart);
     if (next == WindowRule::done) break;
+    met_before = a.met;
     if (next == WindowRule::restart) {
       L.solver->start_average();   // the given-up window leaves the mean
       series.clear();
       window = 0;
+      met_before = false;
       ++restarts;
     }
   }
@@ -189,7 +198,7 @@ long long average_field(SceneLattice<Real, Interp, Exec>& L, const Scene& s, lon
 // Spin-up: run to the steady tolerance or spinup_time, then (frozen) average (average_field).
 // Throws SceneError when the field fails its check (non-finite, Mach, density) on the way.
 template <class Real, class Interp, class Exec>
-void spin_up(SceneLattice<Real, Interp, Exec>& L, const Scene& s) {
+void spin_up(SceneLattice<Real, Interp, Exec>& L, const Scene& s, bool quiet) {
   const double dt = L.setup.units.dt;
   const long long spin = std::llround(s.lattice.spinup_time / dt);
   const bool average = s.lattice.coupling == Coupling::frozen && std::llround(s.lattice.average_time / dt) > 0;
@@ -201,7 +210,8 @@ void spin_up(SceneLattice<Real, Interp, Exec>& L, const Scene& s) {
       L.report.converged = st.converged;
       L.report.residual = st.residual;
     }
-    L.report.average_steps = average ? average_field(L, s) : 0;
+    AverageProgress progress(quiet, s.lattice.average_tolerance);
+    L.report.average_steps = average ? average_field(L, s, progress) : 0;
   } catch (const std::exception& e) {
     throw SceneError(s.source + ": [lattice] the gas field failed during spin-up: " + e.what() +
                      " (lower lattice.mach_limit, raise lattice.smagorinsky or refine lattice.cells_across)");

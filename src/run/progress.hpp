@@ -1,10 +1,15 @@
 // progress.hpp: the progress line of long runs: simulated time, percent, throughput and ETA,
-// redrawn in place with a bar on a terminal, as plain periodic lines otherwise (logs, CI).
+// redrawn in place with a bar on a terminal, as plain periodic lines otherwise (logs, CI); and
+// the lines of a lattice spin-up that averages toward a tolerance.
 #pragma once
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <string>
 #include <unistd.h>
+
+#include "field_average.hpp"
+#include "spout_bed.hpp"
 
 namespace spoutflow {
 
@@ -47,6 +52,34 @@ class Progress {
   double every_, t_end_, t_start_;
   std::int64_t particles_;
   double last_ = -1e30;
+};
+
+// While a frozen field averages toward lattice.average_tolerance: a line at each window given
+// up and every `every_s` of wall time otherwise (none when quiet or without a tolerance).
+class AverageProgress {
+ public:
+  AverageProgress(bool quiet, double tolerance, double every_s = 5.0)
+      : quiet_(quiet || tolerance <= 0.0), every_(every_s), start_(std::chrono::steady_clock::now()) {}
+
+  // gas_time: s of gas time since the spin-up; restart: the window is being given up
+  void update(const GasAverage& a, double gas_time, bool restart) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (quiet_ || (!restart && wall - last_ < every_)) return;
+    last_ = wall;
+    const int w = a.widest(), d = a.drifting();
+    std::fprintf(stderr,
+                 "[spoutflow] gas: averaging, %.3g s after the spin-up: window %.3g s, widest +- %.3g m/s (%s), "
+                 "drift %.3g m/s (%s), tolerance %.3g%s\n",
+                 gas_time, a.time, a.half_width[w], zone_name(w), a.drift[d], zone_name(d), a.tolerance,
+                 restart ? ": still drifting, starting the window again" : "");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool quiet_;
+  double every_;
+  std::chrono::steady_clock::time_point start_;
+  double last_ = 0.0;
 };
 
 }  // namespace spoutflow

@@ -87,7 +87,7 @@ void visit_state(Archive& ar, const ParticleStore<Real, Mem>& p, const RunStatis
   st.for_each_view([&ar](const auto& v) { ar.io("statistics/" + v.label(), v); });
   series.io(ar, step);   // the rows so far: their number follows the step
   if constexpr (!std::is_same_v<Lattice, NoLattice>) {
-    if (lat->solver) {   // a solved lattice (a field read from a file is re-read at restart)
+    if (lat->solver) {   // always built (make_scene_lattice); a field from a file is saved like a solved one
       auto& sol = *lat->solver;
       ar.io("lattice/f", sol.f);
       ar.io("lattice/rho", sol.rho);
@@ -263,7 +263,7 @@ void inject_scene_particles(const Exec& exec, const ParticleStore<Real>& p, cons
 template <class Lattice>
 void start_gas(Lattice& lat, const Scene& s, const RunOptions& opts, std::vector<std::string>& written) {
   if (!s.lattice.field_file.empty()) load_field(lat, s);
-  else spin_up(lat, s);
+  else spin_up(lat, s, opts.quiet);
   if (!opts.write_outputs) return;
   const GasFrame f = lat.frame(0, 0.0);
   write_gas_frame(s.output_dir + "/gas_field.h5", f);

@@ -602,8 +602,8 @@ const std::vector<Section>& schema() {
                         "the 95 % batch-means half-width of every zone's gas u_z is at most this; 0: the window is "
                         "average_time"),
              real("average_time_max", between(0.0, 100.0), "s", SCENE_FIELD(lattice.average_time_max))
-                 .means("frozen coupling: the longest averaging window average_tolerance may take (the run goes on, "
-                        "and says so, when the tolerance is not met by then)"),
+                 .means("frozen coupling: the most gas time after the spin-up that average_tolerance may take, windows "
+                        "given up included (the run goes on, and says so, when the tolerance is not met by then)"),
              absent_means(std::string(), path("field_file", SCENE_FIELD(lattice.field_file)))
                  .means("a saved gas field (an earlier run's gas_field.h5; relative to the folder of the file that sets "
                         "it) used instead of the spin-up, frozen only; unset: solve"),
@@ -1186,7 +1186,8 @@ void check_across_keys(const Scene& s, const Report& report) {
                  "a tolerance on the averaged field needs a window to start from: average_time > 0");
     rule.require(s.lattice.average_time_max >= s.lattice.average_time,
                  {"lattice.average_time_max", "lattice.average_time"},
-                 "average_time_max (the longest window) must be >= average_time (the shortest), here " +
+                 "average_time_max (the most gas time the averaging may take) must be >= average_time (its first "
+                 "window), here " +
                      number(s.lattice.average_time) + " s");
   }
   // [statistics]: the tracking arrays hold step numbers in 32 bits.

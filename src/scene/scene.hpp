@@ -44,7 +44,7 @@ struct LatticeSpec {
   double steady_tolerance = 1e-3;   // spin-up stops early when max|du|/max|u| per check falls below
   double average_time = 0.05;       // s over which the frozen field is time-averaged after spin-up
   double average_tolerance = 0.0;   // m/s: average on until every zone's gas u_z is known to +- this (95 %); 0: off
-  double average_time_max = 0.5;    // s, the longest window average_tolerance may take
+  double average_time_max = 0.5;    // s, the most gas time after the spin-up average_tolerance may take
   std::string field_file;           // a saved gas field (gas_field.h5) to use instead of solving (frozen)
 };
 enum class RegionKind { annulus, tube, cylinder };

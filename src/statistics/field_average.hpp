@@ -8,8 +8,9 @@
 //  - drift: a window that starts before the gas has settled carries the start-up transient in
 //    its mean. MSER-5 (steady_state.hpp) finds where the transient in the window ends; the drift
 //    is how far the mean moves when it is cut, |mean(all) - mean(after the cut)|.
-// With a tolerance the window grows until every zone's half-width is at most the tolerance, and
-// restarts (its samples become spin-up) while some zone's drift exceeds it (WindowRule).
+// With a tolerance the window grows until every zone's half-width and drift are within it at two
+// checks in a row (one check could pass the correlation test by luck: each check is another
+// draw), and restarts (its samples become spin-up) while some zone's drift exceeds it (WindowRule).
 #pragma once
 #include <algorithm>
 #include <array>
@@ -30,7 +31,7 @@ struct GasAverage {
   std::int64_t samples = 0;
   double sample_interval = 0.0;   // s between samples
   double tolerance = 0.0;         // m/s, lattice.average_tolerance (0: the window is lattice.average_time)
-  bool met = false;               // every zone's interval valid, uncorrelated, half-width <= tolerance, drift <= tolerance
+  bool met = false;               // every zone: interval valid and uncorrelated, half-width and drift <= tolerance
   int restarts = 0;               // windows given up while the gas still drifted
   double restarted_time = 0.0;    // s of gas time those windows took (spin-up in effect)
   std::array<double, gas_average_zones> zone_uz{};      // m/s, the mean of the samples
@@ -69,6 +70,8 @@ struct ZoneGasSeries {
   }
   std::size_t size() const { return uz[0].size(); }
 
+  // MSER-5 needs 4 batches of 5: below 20 samples no drift is known (and no tolerance is met).
+  bool drift_known() const { return size() >= 20; }
   // |mean of all samples - mean of the samples after MSER-5's truncation point| of zone z.
   double drift(int z) const {
     const std::vector<double>& x = uz[z];
@@ -82,14 +85,15 @@ struct ZoneGasSeries {
     return std::fabs(all / double(x.size()) - rest / double(x.size() - m.truncation));
   }
 
-  GasAverage summary(double time, double tolerance) const {
+  // The window of `time` s with a sample every `sample_interval` s.
+  GasAverage summary(double time, double sample_interval, double tolerance) const {
     GasAverage a;
     a.present = true;
     a.time = time;
     a.samples = std::int64_t(size());
-    a.sample_interval = size() > 0 ? time / double(size()) : 0.0;
+    a.sample_interval = sample_interval;
     a.tolerance = tolerance;
-    a.met = tolerance > 0.0;
+    a.met = tolerance > 0.0 && drift_known();
     a.series.reserve(size() * gas_average_zones);
     for (std::size_t k = 0; k < size(); ++k)
       for (int z = 0; z < gas_average_zones; ++z) a.series.push_back(uz[z][k]);
@@ -111,16 +115,17 @@ struct ZoneGasSeries {
 };
 
 // The window, in lattice steps: `first` (lattice.average_time), then `more` at a time; with a
-// tolerance, until it is met or the steps after the spin-up reach `last`
-// (lattice.average_time_max). A window whose drift exceeds the tolerance restarts, while a whole
-// first window still fits before `last`.
+// tolerance, until it is met at two checks in a row or the steps after the spin-up, given-up
+// windows included, reach `last` (lattice.average_time_max). A window whose drift exceeds the
+// tolerance restarts, while a whole first window still fits before `last`.
 struct WindowRule {
   long long first = 0, more = 0, last = 0;
   double tolerance = 0.0;
   enum Next { done, grow, restart };
-  // What follows a window that measured `a`, `used` steps after the spin-up (given-up windows included).
-  Next next(const GasAverage& a, long long used) const {
-    if (tolerance <= 0.0 || a.met || used >= last) return done;
+  // What follows a window that measured `a` (`met_before`: it met the tolerance at the check
+  // before too), `used` steps after the spin-up.
+  Next next(const GasAverage& a, bool met_before, long long used) const {
+    if (tolerance <= 0.0 || (a.met && met_before) || used >= last) return done;
     double drift = 0.0;
     for (double d : a.drift) drift = std::fmax(drift, d);
     return drift > tolerance && used + first <= last ? restart : grow;
