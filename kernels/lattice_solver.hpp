@@ -179,7 +179,6 @@ class LatticeSolver {
                          scale);
     exec_.fence();
   }
-  long long average_samples() const { return average_samples_; }
 
   LatticeFieldStats check() const {
     const Kokkos::View<const std::uint8_t*, memory_space> fl = geom.flags;

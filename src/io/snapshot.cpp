@@ -130,9 +130,12 @@ namespace {
 // A time-averaged field's window and per-zone uncertainty (field_average.hpp), with the field.
 void write_average(H5Out& out, const GasAverage& a) {
   if (a.series.size() != std::size_t(a.samples) * gas_average_zones)
-    throw IoError(out.path() + ": the averaging window holds " + std::to_string(a.series.size()) + " series values for " +
-                  std::to_string(a.samples) + " samples of " + std::to_string(gas_average_zones) + " zones");
-  const auto ints = [](const std::array<int, gas_average_zones>& v) { return std::vector<std::int64_t>(v.begin(), v.end()); };
+    throw IoError(out.path() + ": the averaging window holds " + std::to_string(a.series.size()) +
+                  " series values for " + std::to_string(a.samples) + " samples of " +
+                  std::to_string(gas_average_zones) + " zones");
+  const auto ints = [](const std::array<int, gas_average_zones>& v) {
+    return std::vector<std::int64_t>(v.begin(), v.end());
+  };
   out.attribute("average_time", a.time);
   out.attribute("average_samples", a.samples);
   out.attribute("average_tolerance", a.tolerance);

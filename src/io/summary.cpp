@@ -161,13 +161,12 @@ std::string average_json(const GasAverage& a) {
   std::ostringstream o;
   o << "{\"window_s\": " << num(a.time) << ", \"samples\": " << a.samples << ", \"sample_interval_s\": "
     << num(a.sample_interval) << ", \"tolerance_m_per_s\": " << num(a.tolerance) << ", \"tolerance_met\": "
-    << (a.tolerance > 0 ? boolean(a.met) : "null") << ", \"restarts\": " << a.restarts << ", \"restarted_s\": " << num(a.restarted_time)
-    << ", \"zones\": {";
+    << (a.tolerance > 0 ? boolean(a.met) : "null") << ", \"restarts\": " << a.restarts << ", \"restarted_s\": "
+    << num(a.restarted_time) << ", \"zones\": {";
   for (int z = 0; z < gas_average_zones; ++z)
     o << (z ? ", " : "") << quoted(zone_name(z)) << ": {\"gas_uz_m_per_s\": " << num(a.zone_uz[z])
       << ", \"half_width_95_m_per_s\": " << num(a.half_width[z]) << ", \"drift_m_per_s\": " << num(a.drift[z])
-      << ", \"batches\": " << a.batches[z]
-      << ", \"interval_valid\": " << boolean(a.valid[z] != 0)
+      << ", \"batches\": " << a.batches[z] << ", \"interval_valid\": " << boolean(a.valid[z] != 0)
       << ", \"batches_correlated\": " << boolean(a.correlated[z] != 0) << "}";
   o << "}}";
   return o.str();
@@ -195,8 +194,9 @@ std::string average_text(const GasAverage& a) {
   }
   if (correlated) o << "     (* batch means still correlated: that interval is too narrow; average longer)\n";
   const int d = a.drifting();
-  std::snprintf(line, sizeof line, "     drift (the mean's move when MSER-5 cuts the window's start): %.3g m/s at most (%s)%s\n",
-                a.drift[d], zone_name(d),
+  std::snprintf(line, sizeof line,
+                "     drift (the mean's move when MSER-5 cuts the window's start): %.3g m/s at most (%s)%s\n", a.drift[d],
+                zone_name(d),
                 a.tolerance <= 0 && a.drift[d] > a.half_width[d]
                     ? ": more than its interval, lengthen lattice.spinup_time or set lattice.average_tolerance"
                     : "");

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "field_average.hpp"
 #include "gas_lattice.hpp"
 #include "lattice_coupling.hpp"
 #include "lattice_geometry.hpp"
@@ -18,7 +19,6 @@
 #include "progress.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
-#include "field_average.hpp"
 #include "snapshot.hpp"
 
 namespace spoutflow {

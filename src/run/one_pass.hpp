@@ -55,13 +55,15 @@ struct JointTracking {
   Kokkos::View<std::int64_t*, Mem> events, cycle_hist, residence_hist;
   std::size_t block;
 
-  JointTracking(const StatisticsLayout& L, std::size_t members, std::size_t n)
-      : pass_start("spoutflow::stats::pass_start", L.tracking ? members * n : 0),
-        last_entry("spoutflow::stats::last_entry", L.tracking ? members * n : 0),
-        passes("spoutflow::stats::passes", L.tracking ? members * n : 0),
-        events("spoutflow::stats::events", members * ev::size),
-        cycle_hist("spoutflow::stats::cycle_hist", members * std::size_t(L.cycle_bins + 1)),
-        residence_hist("spoutflow::stats::residence_hist", members * std::size_t(L.residence_bins + 1)),
+  // `like`: a member's statistics, whose arrays' labels the joint ones take (a checkpoint names
+  // its datasets by label, so each member's then has a run alone's names).
+  JointTracking(const RunStatistics<Mem>& like, std::size_t members, std::size_t n)
+      : pass_start(like.pass_start.label(), members * like.pass_start.extent(0)),
+        last_entry(like.last_entry.label(), members * like.last_entry.extent(0)),
+        passes(like.passes.label(), members * like.passes.extent(0)),
+        events(like.events.label(), members * like.events.extent(0)),
+        cycle_hist(like.cycle_hist.label(), members * like.cycle_hist.extent(0)),
+        residence_hist(like.residence_hist.label(), members * like.residence_hist.extent(0)),
         block(n) {}
 
   // Member m's statistics take their blocks of the joint arrays. With tracking off a member keeps
@@ -136,11 +138,12 @@ std::vector<RunResult> run_pass(const std::vector<Scene>& scenes, const RunOptio
   const std::size_t n = std::size_t(s.count), M = scenes.size();
 
   ParticleStore<Real> all(M * n, rotation);
-  const JointTracking joint(statistics_layout(s), M, n);
   std::vector<PassMember<Real>> members;
   members.reserve(M);
+  members.emplace_back(scenes[0], member_block(all, 0, n));
+  const JointTracking joint(members[0].st, M, n);
   for (std::size_t m = 0; m < M; ++m) {
-    members.emplace_back(scenes[m], member_block(all, m, n));
+    if (m > 0) members.emplace_back(scenes[m], member_block(all, m, n));
     joint.lend(m, members[m].st);
     inject_scene_particles(exec, members[m].p, bed, scenes[m]);
     init_tracking(exec, members[m].p, zones, members[m].st);

@@ -434,7 +434,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
 // Each combination is a push instantiation, and compile time: the lattice gas takes every drag
 // law but Stokes and none (validation cases on the analytic field), the baked SDF Schiller-Naumann
 // only, the Euler and midpoint integrators Schiller-Naumann, Stokes and none; scene.cpp refuses
-// the rest, and pick_physics refuses them again (require_built).
+// the rest (check_built_physics), for pick_physics too.
 template <class Drag>
 constexpr bool drag_for_lattice = !std::is_same_v<Drag, DragStokes> && !std::is_same_v<Drag, DragNone>;
 template <class Drag>
@@ -487,23 +487,10 @@ auto pick_integrator(const Job& job) {
   }
 }
 
-// A combination the dispatch does not build would otherwise run as another one (the analytic
-// gas or SDF, the exponential integrator): refused here too, for callers that skip validate_scene.
-inline void require_built(const Scene& s) {
-  const bool comparison = s.drag == DragKind::morsi_alexander || s.drag == DragKind::sphere ||
-                          s.drag == DragKind::haider_levenspiel;
-  const char* what = nullptr;
-  if (s.gas == GasKind::lattice && (s.drag == DragKind::stokes || s.drag == DragKind::none)) what = "the lattice gas";
-  else if (s.sdf == SdfKind::baked && s.drag != DragKind::schiller_naumann) what = "the baked SDF";
-  else if (comparison && s.integrator != IntegratorKind::exponential) what = "an integrator other than exponential";
-  if (what)
-    throw SceneError(s.source + ": particles.drag = \"" + to_string(s.drag) + "\" with " + what +
-                     " is not built (validate_scene refuses it: docs/physics.md 3.1)");
-}
-
 template <class Real, class Job>
 auto pick_physics(const Job& job) {
-  require_built(job.scene);
+  // a combination the dispatch does not build would otherwise run as another one
+  require_built_physics(job.scene);
   switch (job.scene.drag) {
     case DragKind::stokes: return pick_integrator<Real, DragStokes>(job);
     case DragKind::none: return pick_integrator<Real, DragNone>(job);

@@ -598,9 +598,9 @@ const std::vector<Section>& schema() {
                  .means("frozen coupling: time over which the field is averaged after the spin-up (the shortest window "
                         "when average_tolerance is set)"),
              real("average_tolerance", between(0.0, 10.0), "m/s", SCENE_FIELD(lattice.average_tolerance))
-                 .means("frozen coupling: the window grows (in steps of average_time / 4, up to average_time_max) until "
-                        "the 95 % batch-means half-width of every zone's gas u_z is at most this; 0: the window is "
-                        "average_time"),
+                 .means("frozen coupling: the window grows by average_time / 4 until every zone's gas u_z is known "
+                        "to +- this (95 % batch-means half-width and drift, docs/physics.md 5.10a) at two checks in a "
+                        "row, and starts again while it drifts by more; 0: the window is average_time"),
              real("average_time_max", between(0.0, 100.0), "s", SCENE_FIELD(lattice.average_time_max))
                  .means("frozen coupling: the most gas time after the spin-up that average_tolerance may take, windows "
                         "given up included (the run goes on, and says so, when the tolerance is not met by then)"),
@@ -1117,6 +1117,23 @@ double outer_radius_at(const SpoutBedParams& g, double z) {
   return rb + (rv - rb) * std::min(z, g.cone_height) / g.cone_height;
 }
 
+// The drag law, gas, SDF and integrator combinations the run dispatch builds (pick_physics in
+// src/run/simulation_run.hpp). Every drag law is a push instantiation per integrator and wall
+// kind: the comparison laws come with the default integrator only (the others are for the
+// integrator studies).
+void check_built_physics(const Scene& s, const Rules& rule) {
+  if (s.gas == GasKind::lattice)
+    rule.require(s.drag != DragKind::stokes && s.drag != DragKind::none, {"gas.model", "particles.drag"},
+                 "the lattice gas runs with drag = \"schiller-naumann\", \"morsi-alexander\", \"sphere\" or "
+                 "\"haider-levenspiel\" (stokes and none are for the analytic field)");
+  if (s.sdf == SdfKind::baked)
+    rule.require(s.drag == DragKind::schiller_naumann, {"geometry.sdf", "particles.drag"},
+                 "the baked SDF runs with drag = \"schiller-naumann\"");
+  if (comparison_drag(s.drag))
+    rule.require(s.integrator == IntegratorKind::exponential, {"particles.drag", "run.integrator"},
+                 std::string("drag = \"") + to_string(s.drag) + "\" runs with integrator = \"exponential\"");
+}
+
 void check_across_keys(const Scene& s, const Report& report) {
   const Rules rule(s, report);
   const SpoutBedParams& g = s.geometry;
@@ -1162,20 +1179,7 @@ void check_across_keys(const Scene& s, const Report& report) {
     rule.require(s.sdf_cell <= 0.5 * g.tube_wall_thickness, {"geometry.sdf_cell", "geometry.tube_wall_thickness"},
                  "a baked SDF needs two cells across the draft tube wall: sdf_cell <= " +
                      number(0.5 * g.tube_wall_thickness) + " m");
-  if (s.gas == GasKind::lattice)
-    rule.require(s.drag != DragKind::stokes && s.drag != DragKind::none, {"gas.model", "particles.drag"},
-                 "the lattice gas runs with drag = \"schiller-naumann\", \"morsi-alexander\", \"sphere\" or "
-                 "\"haider-levenspiel\" (stokes and none are for the analytic field)");
-  if (s.sdf == SdfKind::baked)
-    rule.require(s.drag == DragKind::schiller_naumann, {"geometry.sdf", "particles.drag"},
-                 "the baked SDF runs with drag = \"schiller-naumann\"");
-  // Every drag law is a push instantiation per integrator and wall kind: the comparison laws
-  // come with the default integrator only (the others are for the integrator studies).
-  const bool comparison_drag = s.drag == DragKind::morsi_alexander || s.drag == DragKind::sphere ||
-                               s.drag == DragKind::haider_levenspiel;
-  if (comparison_drag)
-    rule.require(s.integrator == IntegratorKind::exponential, {"particles.drag", "run.integrator"},
-                 std::string("drag = \"") + to_string(s.drag) + "\" runs with integrator = \"exponential\"");
+  check_built_physics(s, rule);
   rule.require(s.sphericity == 1.0 || s.drag == DragKind::haider_levenspiel, {"particles.sphericity", "particles.drag"},
                "a sphericity below 1 needs drag = \"haider-levenspiel\" (the other laws are for spheres)");
   if (s.gas == GasKind::lattice && !s.lattice.field_file.empty())
@@ -1471,6 +1475,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& settin
 }
 
 void validate_scene(const Scene& s) { check(s, Report(s.source)); }
+
+void require_built_physics(const Scene& s) {
+  const Report report(s.source);
+  check_built_physics(s, Rules(s, report));
+}
 
 namespace {
 

@@ -22,6 +22,10 @@ class SceneError : public std::runtime_error {
 enum class Precision { float32, float64 };
 enum class IntegratorKind { exponential, euler, exponential_midpoint };
 enum class DragKind { schiller_naumann, stokes, none, morsi_alexander, sphere, haider_levenspiel };
+// The drag laws of other codes (docs/physics.md 3.7), built with the default integrator only.
+inline bool comparison_drag(DragKind d) {
+  return d == DragKind::morsi_alexander || d == DragKind::sphere || d == DragKind::haider_levenspiel;
+}
 enum class GasKind { analytic, quiescent, lattice };
 enum class Coupling { frozen, transient, two_way };
 enum class BounceBack { interpolated, simple };
@@ -177,6 +181,9 @@ std::string default_output_dir(const std::string& scene_file);
 
 // Re-checks the cross-key constraints (after command-line overrides, for instance); throws SceneError.
 void validate_scene(const Scene& s);
+// Just those of them that say which drag law, gas, SDF and integrator the run dispatch builds
+// together: its guard against running a combination it does not build as another one.
+void require_built_physics(const Scene& s);
 
 // Every key that changes what a run computes, one `table.key = value` line each, reals exact:
 // all keys but those a restart may change (restart_changeable_keys). A checkpoint stores it to
