@@ -141,33 +141,29 @@ class LatticeSolver {
   // u_avg = mean of u over `steps` steps, sampled every `every` steps (field checked per sample).
   void average(long long steps, long long every = 1) {
     start_average();
-    accumulate_average(steps, every, [] {});
+    for (long long s = 0; s < steps; s += every) add_average_sample(std::min(every, steps - s));
     finish_average();
   }
   // The same in parts, for a window whose length is decided on the way (spin_up in
   // src/run/lattice_gas.hpp): u_avg holds the running sum until finish_average() divides it.
+  // (No callback parameter: nvcc rejects a device lambda inside a function templated on a
+  // host lambda's type.)
   void start_average() {
     Kokkos::deep_copy(u_avg, Real(0));
     average_samples_ = 0;
   }
-  // Steps `steps` more, adding u to the sum every `every` steps and calling sampled() after each
-  // addition (u is then the sample).
-  template <class Sampled>
-  void accumulate_average(long long steps, long long every, const Sampled& sampled) {
+  // Steps `steps`, checks the field and adds u to the sum (u is then the sample).
+  void add_average_sample(long long steps) {
+    step(steps);
+    check();
     const auto ua = u_avg;
     const auto uu = u;
-    for (long long s = 0; s < steps; s += every) {
-      step(std::min(every, steps - s));
-      check();
-      auto acc = KOKKOS_LAMBDA(const int c) {
-        for (int d = 0; d < 3; ++d) ua(c, d) += uu(c, d);
-      };
-      Kokkos::parallel_for("spoutflow::lattice::average_accumulate",
-                           Kokkos::RangePolicy<Exec>(exec_, 0, int(u.extent(0))), acc);
-      ++average_samples_;
-      sampled();
-    }
-    exec_.fence();
+    auto acc = KOKKOS_LAMBDA(const int c) {
+      for (int d = 0; d < 3; ++d) ua(c, d) += uu(c, d);
+    };
+    Kokkos::parallel_for("spoutflow::lattice::average_accumulate", Kokkos::RangePolicy<Exec>(exec_, 0, int(u.extent(0))),
+                         acc);
+    ++average_samples_;
   }
   void finish_average() {
     const auto ua = u_avg;

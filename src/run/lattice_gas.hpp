@@ -172,7 +172,10 @@ long long average_field(SceneLattice<Real, Interp, Exec>& L, const Scene& s, Ave
   bool met_before = false;
   for (;;) {
     const long long n = rule.chunk(window, used);
-    L.solver->accumulate_average(n, every, sampled);
+    for (long long k = 0; k < n; k += every) {
+      L.solver->add_average_sample(std::min(every, n - k));
+      sampled();
+    }
     used += n;
     window += n;
     GasAverage& a = L.report.average;
