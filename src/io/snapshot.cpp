@@ -127,28 +127,36 @@ ParticleFrame read_particle_frame(const std::string& path) {
 
 namespace {
 
+// One value per zone, stored as float64 or int64 (HDF5 has no int32 here).
+template <class Stored, class T>
+void write_zone_array(H5Out& out, const std::string& name, const std::array<T, gas_average_zones>& v) {
+  out.write("average/" + name, std::vector<Stored>(v.begin(), v.end()));
+}
+template <class Stored, class T>
+void read_zone_array(const H5In& in, const std::string& name, std::array<T, gas_average_zones>& v) {
+  const std::vector<Stored> r = read_sized<Stored>(in, "average/" + name, gas_average_zones);
+  for (int z = 0; z < gas_average_zones; ++z) v[z] = T(r[z]);
+}
+
 // A time-averaged field's window and per-zone uncertainty (field_average.hpp), with the field.
 void write_average(H5Out& out, const GasAverage& a) {
   if (a.series.size() != std::size_t(a.samples) * gas_average_zones)
     throw IoError(out.path() + ": the averaging window holds " + std::to_string(a.series.size()) +
                   " series values for " + std::to_string(a.samples) + " samples of " +
                   std::to_string(gas_average_zones) + " zones");
-  const auto ints = [](const std::array<int, gas_average_zones>& v) {
-    return std::vector<std::int64_t>(v.begin(), v.end());
-  };
   out.attribute("average_time", a.time);
   out.attribute("average_samples", a.samples);
   out.attribute("average_tolerance", a.tolerance);
   out.attribute("average_met", std::int64_t(a.met ? 1 : 0));
   out.attribute("average_restarts", std::int64_t(a.restarts));
   out.attribute("average_restarted_time", a.restarted_time);
-  out.write("average/drift", std::vector<double>(a.drift.begin(), a.drift.end()));
-  out.write("average/zone_uz", std::vector<double>(a.zone_uz.begin(), a.zone_uz.end()));
-  out.write("average/half_width", std::vector<double>(a.half_width.begin(), a.half_width.end()));
-  out.write("average/batches", ints(a.batches));
-  out.write("average/correlated", ints(a.correlated));
-  out.write("average/valid", ints(a.valid));
   out.attribute("average_sample_interval", a.sample_interval);
+  write_zone_array<double>(out, "drift", a.drift);
+  write_zone_array<double>(out, "zone_uz", a.zone_uz);
+  write_zone_array<double>(out, "half_width", a.half_width);
+  write_zone_array<std::int64_t>(out, "batches", a.batches);
+  write_zone_array<std::int64_t>(out, "correlated", a.correlated);
+  write_zone_array<std::int64_t>(out, "valid", a.valid);
   out.write("average/series_uz", a.series.data(), std::size_t(a.samples), std::size_t(gas_average_zones));
 }
 
@@ -161,22 +169,14 @@ GasAverage read_average(const H5In& in) {
   a.met = in.attribute_int("average_met") != 0;
   a.restarts = int(in.attribute_int("average_restarts"));
   a.restarted_time = in.attribute_double("average_restarted_time");
-  const auto drift = read_sized<double>(in, "average/drift", gas_average_zones);
-  const auto zone_uz = read_sized<double>(in, "average/zone_uz", gas_average_zones);
-  const auto half_width = read_sized<double>(in, "average/half_width", gas_average_zones);
-  const auto batches = read_sized<std::int64_t>(in, "average/batches", gas_average_zones);
-  const auto correlated = read_sized<std::int64_t>(in, "average/correlated", gas_average_zones);
-  const auto valid = read_sized<std::int64_t>(in, "average/valid", gas_average_zones);
   a.sample_interval = in.attribute_double("average_sample_interval");
+  read_zone_array<double>(in, "drift", a.drift);
+  read_zone_array<double>(in, "zone_uz", a.zone_uz);
+  read_zone_array<double>(in, "half_width", a.half_width);
+  read_zone_array<std::int64_t>(in, "batches", a.batches);
+  read_zone_array<std::int64_t>(in, "correlated", a.correlated);
+  read_zone_array<std::int64_t>(in, "valid", a.valid);
   a.series = read_sized<double>(in, "average/series_uz", std::size_t(a.samples) * gas_average_zones);
-  for (int z = 0; z < gas_average_zones; ++z) {
-    a.zone_uz[z] = zone_uz[z];
-    a.half_width[z] = half_width[z];
-    a.drift[z] = drift[z];
-    a.batches[z] = int(batches[z]);
-    a.correlated[z] = int(correlated[z]);
-    a.valid[z] = int(valid[z]);
-  }
   return a;
 }
 

@@ -41,8 +41,8 @@ using Mem = Exec::memory_space;
 // No lattice: the analytic (or quiescent) gas field.
 struct NoLattice {};
 
-// The lattice's spin-up numbers and averaging window (the summary's lattice lines), which a
-// restarted run does not recompute (the window's series stays in gas_field.h5).
+// The lattice's spin-up numbers and averaging window (the summary's lattice lines and the
+// window's samples), which a restarted run does not recompute.
 template <class Archive>
 void visit_spinup(Archive& ar, GasReport& g) {
   GasAverage& a = g.average;
@@ -74,6 +74,8 @@ void visit_spinup(Archive& ar, GasReport& g) {
   ar.io_array("lattice/average/batches", a.batches.data(), a.batches.size());
   ar.io_array("lattice/average/correlated", a.correlated.data(), a.correlated.size());
   ar.io_array("lattice/average/valid", a.valid.data(), a.valid.size());
+  a.series.resize(std::size_t(a.samples) * gas_average_zones);
+  if (!a.series.empty()) ar.io_array("lattice/average/series_uz", a.series.data(), a.series.size());
 }
 
 // The whole state of a run, for checkpoints: saving and restoring both pass through here. The
