@@ -217,3 +217,98 @@ TEST_CASE("The averaging window grows, restarts while drifting, and stops at its
   a.met = false;
   CHECK(rule.next(a, false, 1000) == WindowRule::done);      // no tolerance: one window of `first`
 }
+
+namespace {
+
+// A scripted gas for run_window: sample k of the whole averaging (given-up windows included) is
+// value(k) in the tube and value(k) + z in zone z; it counts the loop's calls.
+struct ScriptedGas {
+  double (*value)(long long);
+  long long taken = 0;
+  int restarts = 0, checks = 0;
+  GasAverage run(const WindowRule& rule, long long& used) {
+    return run_window(
+        rule, 5, 1e-3,
+        [this](long long n, ZoneGasSeries& s) {
+          for (long long k = 0; k < n; k += 5, ++taken) {
+            const double v = value(taken);
+            s.add({v, v + 1.0, v + 2.0, v + 3.0});
+          }
+        },
+        [this] { ++restarts; }, [this](const GasAverage&, double, bool) { ++checks; }, used);
+  }
+};
+
+WindowRule rule_of(long long first, long long more, long long last, double tolerance) {
+  WindowRule r;
+  r.first = first;
+  r.more = more;
+  r.last = last;
+  r.tolerance = tolerance;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("run_window: met only at two checks in a row, and a restart starts the window anew", "[field_average]") {
+  long long used = 0;
+  SECTION("a steady gas stops at the second passing check") {
+    ScriptedGas g{[](long long) { return 14.0; }};
+    const GasAverage a = g.run(rule_of(100, 25, 1000, 0.01), used);
+    CHECK(g.checks == 2);
+    CHECK(used == 125);
+    CHECK(a.met);
+    CHECK(a.samples == 25);
+    CHECK(a.time == Approx(0.125));
+    CHECK(a.restarts == 0);
+    CHECK(a.restarted_time == 0.0);
+    REQUIRE(a.series.size() == 25u * gas_average_zones);
+    CHECK(a.series[4 * 7 + 2] == 16.0);   // sample-major: sample 7, zone 2
+  }
+  SECTION("checks that could not pass (no drift known below 20 samples) do not count toward the two") {
+    ScriptedGas g{[](long long) { return 14.0; }};
+    const GasAverage a = g.run(rule_of(50, 25, 1000, 0.01), used);   // checks at 10, 15, 20, 25 samples
+    CHECK(g.checks == 4);
+    CHECK(used == 125);
+    CHECK(a.met);
+  }
+  SECTION("a cap that leaves one check: the tolerance is not met, however well that check went") {
+    ScriptedGas g{[](long long) { return 14.0; }};
+    const GasAverage a = g.run(rule_of(100, 25, 100, 0.01), used);
+    CHECK(g.checks == 1);
+    CHECK(used == 100);
+    CHECK_FALSE(a.met);
+    CHECK(a.half_width[0] == 0.0);   // the one check itself passed
+  }
+  SECTION("a start-up transient is given up, and the kept window is only what follows") {
+    // 20 samples of a decaying transient (drift ~0.25 m/s > 0.01), then steady
+    ScriptedGas g{[](long long k) { return k < 20 ? 14.0 + 2.0 * std::exp(-0.5 * double(k)) : 14.0; }};
+    const GasAverage a = g.run(rule_of(100, 25, 1000, 0.01), used);
+    CHECK(g.restarts == 1);
+    CHECK(a.restarts == 1);
+    CHECK(used == 225);                         // the given-up window, then two checks
+    CHECK(a.samples == 25);
+    CHECK(a.time == Approx(0.125));             // the kept window alone
+    CHECK(a.restarted_time == Approx(0.100));   // the given-up one
+    CHECK(a.met);
+    CHECK(a.zone_uz[0] == 14.0);                // none of the transient left in the mean
+  }
+  SECTION("no tolerance: one window of the first length, never met") {
+    ScriptedGas g{[](long long) { return 14.0; }};
+    const GasAverage a = g.run(rule_of(100, 25, 100, 0.0), used);
+    CHECK(g.checks == 1);
+    CHECK(used == 100);
+    CHECK_FALSE(a.met);
+  }
+}
+
+TEST_CASE("WindowRule::of: windows of whole samples, the cap rounded down but never below the first", "[field_average]") {
+  const double dt = 1e-3;
+  const WindowRule r = WindowRule::of(0.0523, 0.2, 0.02, dt, 5);   // 52.3 steps -> 55; cap 200
+  CHECK(r.first == 55);
+  CHECK(r.more == 10);   // 55 / 4 = 13.75 -> whole samples: 10
+  CHECK(r.last == 200);
+  CHECK(WindowRule::of(0.0523, 0.0564, 0.02, dt, 5).last == 55);   // 56 -> 55, not below first
+  CHECK(WindowRule::of(0.0523, 0.2, 0.0, dt, 5).last == 55);       // no tolerance: one window
+  CHECK(WindowRule::of(0.001, 0.2, 0.02, dt, 5).more == 5);        // at least one sample more
+}

@@ -156,9 +156,9 @@ TEST_CASE("The frozen field's window reports each zone's gas u_z with its uncert
   const GasAverage& w = a.gas_report.average;
   REQUIRE(w.present);
   const double dt = a.gas_report.dt;
-  const long long window = std::llround(s.lattice.average_time / dt);
+  const long long window = (std::llround(s.lattice.average_time / dt) + 4) / 5 * 5;   // whole samples
   CHECK(a.gas_report.average_steps == window);
-  CHECK(w.samples == (window + 4) / 5);   // a sample every 5 lattice steps
+  CHECK(w.samples == window / 5);   // a sample every 5 lattice steps
   CHECK(w.time == Approx(double(window) * dt));
   CHECK(w.restarts == 0);
   CHECK_FALSE(w.met);   // no tolerance asked
@@ -215,7 +215,7 @@ TEST_CASE("The frozen field's window reports each zone's gas u_z with its uncert
     cap.lattice.average_time_max = 2.0 * s.lattice.average_time;
     const RunResult c = run(cap);
     const GasAverage& cw = c.gas_report.average;
-    CHECK(c.gas_report.average_steps == std::llround(cap.lattice.average_time_max / dt));
+    CHECK(c.gas_report.average_steps == std::llround(cap.lattice.average_time_max / dt) / 5 * 5);
     CHECK(cw.time + cw.restarted_time == Approx(double(c.gas_report.average_steps) * dt));
     CHECK_FALSE(cw.met);
     CHECK(summary_text(c).find("tolerance 1e-06 m/s: NOT met") != std::string::npos);
@@ -224,7 +224,7 @@ TEST_CASE("The frozen field's window reports each zone's gas u_z with its uncert
     Scene met = s;
     met.output_dir = (root / "met").string();
     met.lattice.average_tolerance = 0.5;
-    met.lattice.average_time_max = 10.0 * s.lattice.average_time;
+    met.lattice.average_time_max = 30.0 * s.lattice.average_time;   // room to settle: 16 cells drift for ~0.1 s
     const RunResult m = run(met);
     const GasAverage& mw = m.gas_report.average;
     std::printf("[field_average] 16 cells, tolerance 0.5 m/s: window %.4f s after %d restarts (%.4f s), tube %.3f +- %.3f m/s\n",
@@ -239,5 +239,9 @@ TEST_CASE("The frozen field's window reports each zone's gas u_z with its uncert
       CHECK(mw.correlated[z] == 0);
     }
     CHECK(m.gas_report.average_steps <= std::llround(met.lattice.average_time_max / dt));
+    // it stopped at its second passing check, in a window of the first length and quarters more
+    CHECK(m.gas_report.average_steps < std::llround(met.lattice.average_time_max / dt));
+    CHECK(mw.time == Approx(double(mw.samples) * mw.sample_interval));
+    CHECK(mw.restarted_time > 0.0);
   }
 }

@@ -144,56 +144,30 @@ SceneLattice<Real, Interp, Exec> make_scene_lattice(const Scene& s) {
   return L;
 }
 
-// The frozen field's averaging window (WindowRule, field_average.hpp): lattice.average_time,
+// The frozen field's averaging window (run_window, field_average.hpp): lattice.average_time,
 // then, with a tolerance, a quarter of it more at a time until every zone's gas u_z meets it, or
 // until average_time_max; a window still drifting by more than the tolerance starts again. A
-// sample every `every` lattice steps (every window a whole number of them, so the samples are
-// evenly spaced); returns the steps after the spin-up.
+// sample every `every` lattice steps; returns the steps after the spin-up.
 template <class Real, class Interp, class Exec>
 long long average_field(SceneLattice<Real, Interp, Exec>& L, const Scene& s, AverageProgress& progress,
                         long long every = 5) {
   const double dt = L.setup.units.dt;
-  WindowRule rule;
-  rule.tolerance = s.lattice.average_tolerance;
-  rule.first = (std::llround(s.lattice.average_time / dt) + every - 1) / every * every;
-  rule.last = rule.tolerance > 0 ? std::max(rule.first, std::llround(s.lattice.average_time_max / dt) / every * every)
-                                 : rule.first;
-  rule.more = std::max(every, rule.first / 4 / every * every);
+  const WindowRule rule =
+      WindowRule::of(s.lattice.average_time, s.lattice.average_time_max, s.lattice.average_tolerance, dt, every);
   const double scale = L.setup.units.velocity_to_physical();
-  ZoneGasSeries series;
-  auto sampled = [&] {
-    std::array<double, num_zones> m = L.zone_means(L.solver->exec(), L.solver->u, 1.0);
-    for (double& v : m) v *= scale;
-    series.add(m);
-  };
-  L.solver->start_average();
-  long long used = 0, window = 0;
-  int restarts = 0;
-  bool met_before = false;
-  for (;;) {
-    const long long n = rule.chunk(window, used);
+  auto advance = [&](long long n, ZoneGasSeries& series) {
     for (long long k = 0; k < n; k += every) {
       L.solver->add_average_sample(std::min(every, n - k));
-      sampled();
+      std::array<double, num_zones> m = L.zone_means(L.solver->exec(), L.solver->u, 1.0);
+      for (double& v : m) v *= scale;
+      series.add(m);
     }
-    used += n;
-    window += n;
-    GasAverage& a = L.report.average;
-    a = series.summary(double(window) * dt, double(every) * dt, rule.tolerance);
-    const WindowRule::Next next = rule.next(a, met_before, used);
-    progress.update(a, double(used) * dt, next == WindowRule::restart);
-    if (next == WindowRule::done) break;
-    met_before = a.met;
-    if (next == WindowRule::restart) {
-      L.solver->start_average();   // the given-up window leaves the mean
-      series.clear();
-      window = 0;
-      met_before = false;
-      ++restarts;
-    }
-  }
-  L.report.average.restarts = restarts;
-  L.report.average.restarted_time = double(used - window) * dt;
+  };
+  auto restart = [&] { L.solver->start_average(); };   // the given-up window leaves the mean
+  auto report = [&](const GasAverage& a, double gas_time, bool restarting) { progress.update(a, gas_time, restarting); };
+  long long used = 0;
+  L.solver->start_average();
+  L.report.average = run_window(rule, every, dt, advance, restart, report, used);
   L.solver->finish_average();
   return used;
 }
@@ -208,7 +182,18 @@ void spin_up(SceneLattice<Real, Interp, Exec>& L, const Scene& s, bool quiet) {
   Kokkos::Timer timer;
   try {
     if (spin > 0) {
-      const LatticeSteadyResult st = L.solver->run_to_steady(100, s.lattice.steady_tolerance, spin);
+      // In chunks of whole check intervals, for the progress lines: the same checks, the same steps.
+      constexpr long long check = 100, chunk = 20 * check;
+      SpinupProgress lines(quiet, s.lattice.spinup_time, s.lattice.steady_tolerance);
+      LatticeSteadyResult st;
+      while (st.steps < spin && !st.converged) {
+        const LatticeSteadyResult part =
+            L.solver->run_to_steady(check, s.lattice.steady_tolerance, std::min(chunk, spin - st.steps));
+        st.steps += part.steps;
+        st.converged = part.converged;
+        st.residual = part.residual;
+        lines.update(double(st.steps) * dt, st.residual);
+      }
       L.report.spinup_steps = st.steps;
       L.report.converged = st.converged;
       L.report.residual = st.residual;

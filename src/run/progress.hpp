@@ -1,6 +1,6 @@
 // progress.hpp: the progress line of long runs: simulated time, percent, throughput and ETA,
 // redrawn in place with a bar on a terminal, as plain periodic lines otherwise (logs, CI); and
-// the lines of a lattice spin-up that averages toward a tolerance.
+// the lines of a lattice spin-up and of its averaging toward a tolerance.
 #pragma once
 #include <chrono>
 #include <cstdint>
@@ -52,6 +52,31 @@ class Progress {
   double every_, t_end_, t_start_;
   std::int64_t particles_;
   double last_ = -1e30;
+};
+
+// While the lattice spins up (minutes on a fine lattice): a line every `every_s` of wall time
+// (none when quiet).
+class SpinupProgress {
+ public:
+  SpinupProgress(bool quiet, double spinup_time, double steady_tolerance, double every_s = 5.0)
+      : quiet_(quiet), total_(spinup_time), tol_(steady_tolerance), every_(every_s),
+        start_(std::chrono::steady_clock::now()) {}
+
+  // gas_time: s of gas spun up so far; residual: the last check's max|u - u_prev| / max|u|
+  void update(double gas_time, double residual) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (quiet_ || wall - last_ < every_) return;
+    last_ = wall;
+    std::fprintf(stderr, "[spoutflow] gas: spin-up, %.3g of %.3g s of gas, residual %.3g (steady_tolerance %.3g), %.0f s\n",
+                 gas_time, total_, residual, tol_, wall);
+    std::fflush(stderr);
+  }
+
+ private:
+  bool quiet_;
+  double total_, tol_, every_;
+  std::chrono::steady_clock::time_point start_;
+  double last_ = 0.0;
 };
 
 // While a frozen field averages toward lattice.average_tolerance: a line at each window given

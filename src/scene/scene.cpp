@@ -1188,11 +1188,13 @@ void check_across_keys(const Scene& s, const Report& report) {
   if (s.lattice.average_tolerance > 0.0) {
     rule.require(s.lattice.average_time > 0.0, {"lattice.average_tolerance", "lattice.average_time"},
                  "a tolerance on the averaged field needs a window to start from: average_time > 0");
-    rule.require(s.lattice.average_time_max >= s.lattice.average_time,
+    // The tolerance must hold at two checks in a row (field_average.hpp): room for the first
+    // window and the quarter more of the second.
+    rule.require(s.lattice.average_time_max >= 1.25 * s.lattice.average_time,
                  {"lattice.average_time_max", "lattice.average_time"},
-                 "average_time_max (the most gas time the averaging may take) must be >= average_time (its first "
-                 "window), here " +
-                     number(s.lattice.average_time) + " s");
+                 "average_time_max (the most gas time the averaging may take) must be >= 1.25 x average_time (the "
+                 "tolerance must hold at two checks: the first window and a quarter more), here >= " +
+                     number(1.25 * s.lattice.average_time) + " s");
   }
   // [statistics]: the tracking arrays hold step numbers in 32 bits.
   rule.require(!s.statistics.tracking || s.total_steps() < 2147483647,

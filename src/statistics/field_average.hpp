@@ -9,8 +9,13 @@
 //    its mean. MSER-5 (steady_state.hpp) finds where the transient in the window ends; the drift
 //    is how far the mean moves when it is cut, |mean(all) - mean(after the cut)|.
 // With a tolerance the window grows until every zone's half-width and drift are within it at two
-// checks in a row (one check could pass the correlation test by luck: each check is another
-// draw), and restarts (its samples become spin-up) while some zone's drift exceeds it (WindowRule).
+// checks in a row (one check could pass the correlation test by luck; the second, a quarter
+// longer, shares most of its samples, so it adds less than an independent draw), and restarts
+// (its samples become spin-up) while some zone's drift exceeds it (WindowRule, run_window).
+// Limits, measured on AR(1) series like the flagship's gas (correlation time ~40 samples): the
+// 95 % interval covers ~78 % at 600 samples, ~88 % at 1350, ~93 % at 3000 (30 batches of about
+// a correlation time each are too short; with a correlation time of a few samples it is ~95 %);
+// the drift is a lower bound on the start-up bias (the tail MSER leaves in is not in it).
 #pragma once
 #include <algorithm>
 #include <array>
@@ -42,19 +47,12 @@ struct GasAverage {
   std::array<int, gas_average_zones> valid{};           // 1: enough samples (10) for an interval
   std::vector<double> series;     // m/s, the samples' zone gas u_z, sample-major (samples x zones)
 
-  // The zone with the widest half-width.
-  int widest() const {
-    int w = 0;
-    for (int z = 1; z < gas_average_zones; ++z)
-      if (half_width[z] > half_width[w]) w = z;
-    return w;
-  }
-  // The zone with the largest drift.
-  int drifting() const {
-    int w = 0;
-    for (int z = 1; z < gas_average_zones; ++z)
-      if (drift[z] > drift[w]) w = z;
-    return w;
+  int widest() const { return largest(half_width); }   // the zone with the widest half-width
+  int drifting() const { return largest(drift); }      // the zone with the largest drift
+
+ private:
+  static int largest(const std::array<double, gas_average_zones>& v) {
+    return int(std::max_element(v.begin(), v.end()) - v.begin());
   }
 };
 
@@ -85,7 +83,17 @@ struct ZoneGasSeries {
     return std::fabs(all / double(x.size()) - rest / double(x.size() - m.truncation));
   }
 
-  // The window of `time` s with a sample every `sample_interval` s.
+  // The samples, sample-major (GasAverage::series).
+  std::vector<double> sample_major() const {
+    std::vector<double> out;
+    out.reserve(size() * gas_average_zones);
+    for (std::size_t k = 0; k < size(); ++k)
+      for (int z = 0; z < gas_average_zones; ++z) out.push_back(uz[z][k]);
+    return out;
+  }
+
+  // The window of `time` s with a sample every `sample_interval` s (without its series: a check
+  // of the window needs only the numbers; the kept window takes sample_major() once).
   GasAverage summary(double time, double sample_interval, double tolerance) const {
     GasAverage a;
     a.present = true;
@@ -94,9 +102,6 @@ struct ZoneGasSeries {
     a.sample_interval = sample_interval;
     a.tolerance = tolerance;
     a.met = tolerance > 0.0 && drift_known();
-    a.series.reserve(size() * gas_average_zones);
-    for (std::size_t k = 0; k < size(); ++k)
-      for (int z = 0; z < gas_average_zones; ++z) a.series.push_back(uz[z][k]);
     const std::vector<double> one(size(), 1.0);
     for (int z = 0; z < gas_average_zones; ++z) {
       const BatchMeans b = batch_means(uz[z], one, 0);
@@ -132,6 +137,59 @@ struct WindowRule {
   }
   // The steps to average next, into a window now `window` steps long.
   long long chunk(long long window, long long used) const { return window == 0 ? first : std::min(more, last - used); }
+
+  // Windows of whole samples of `every` steps (evenly spaced samples): average_time rounded up,
+  // the cap rounded down (never below the first window); dt: s per step.
+  static WindowRule of(double average_time, double time_max, double tolerance, double dt, long long every) {
+    WindowRule r;
+    r.tolerance = tolerance;
+    r.first = (std::llround(average_time / dt) + every - 1) / every * every;
+    r.last = tolerance > 0 ? std::max(r.first, std::llround(time_max / dt) / every * every) : r.first;
+    r.more = std::max(every, r.first / 4 / every * every);
+    return r;
+  }
 };
+
+// The averaging loop under `rule`, the lattice behind three calls (host side: the rule and what
+// it reports are tested without a lattice):
+//   advance(n, series)                  n more steps into the mean, their samples into series;
+//   restart()                           the mean emptied (a window given up);
+//   report(a, gas_time, restarting)     each check's numbers (the progress lines).
+// Returns the kept window with its series; `used`: the steps after the spin-up. The tolerance
+// counts as met only when the last two checks met it: a window the cap stops after one passing
+// check has not.
+template <class Advance, class Restart, class Report>
+GasAverage run_window(const WindowRule& rule, long long every, double dt, Advance&& advance, Restart&& restart,
+                      Report&& report, long long& used) {
+  ZoneGasSeries series;
+  GasAverage a;
+  long long window = 0;
+  int restarts = 0;
+  bool met_before = false;
+  used = 0;
+  for (;;) {
+    const long long n = rule.chunk(window, used);
+    advance(n, series);
+    used += n;
+    window += n;
+    a = series.summary(double(window) * dt, double(every) * dt, rule.tolerance);
+    const WindowRule::Next next = rule.next(a, met_before, used);
+    report(a, double(used) * dt, next == WindowRule::restart);
+    if (next == WindowRule::done) break;
+    met_before = a.met;
+    if (next == WindowRule::restart) {
+      restart();
+      series.clear();
+      window = 0;   // the kept window starts after the given-up one
+      met_before = false;
+      ++restarts;
+    }
+  }
+  a.met = a.met && met_before;
+  a.series = series.sample_major();
+  a.restarts = restarts;
+  a.restarted_time = double(used - window) * dt;
+  return a;
+}
 
 }  // namespace spoutflow
