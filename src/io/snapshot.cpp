@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <type_traits>
 
 #include "hdf5_file.hpp"
 #include "summary.hpp"
@@ -127,14 +128,16 @@ ParticleFrame read_particle_frame(const std::string& path) {
 
 namespace {
 
-// One value per zone, stored as float64 or int64 (HDF5 has no int32 here).
-template <class Stored, class T>
+// One value per zone, stored as float64 or int64 (the files hold no int32).
+template <class T>
+using ZoneStored = std::conditional_t<std::is_floating_point_v<T>, double, std::int64_t>;
+template <class T>
 void write_zone_array(H5Out& out, const std::string& name, const std::array<T, gas_average_zones>& v) {
-  out.write("average/" + name, std::vector<Stored>(v.begin(), v.end()));
+  out.write("average/" + name, std::vector<ZoneStored<T>>(v.begin(), v.end()));
 }
-template <class Stored, class T>
+template <class T>
 void read_zone_array(const H5In& in, const std::string& name, std::array<T, gas_average_zones>& v) {
-  const std::vector<Stored> r = read_sized<Stored>(in, "average/" + name, gas_average_zones);
+  const auto r = read_sized<ZoneStored<T>>(in, "average/" + name, gas_average_zones);
   for (int z = 0; z < gas_average_zones; ++z) v[z] = T(r[z]);
 }
 
@@ -151,12 +154,7 @@ void write_average(H5Out& out, const GasAverage& a) {
   out.attribute("average_restarts", std::int64_t(a.restarts));
   out.attribute("average_restarted_time", a.restarted_time);
   out.attribute("average_sample_interval", a.sample_interval);
-  write_zone_array<double>(out, "drift", a.drift);
-  write_zone_array<double>(out, "zone_uz", a.zone_uz);
-  write_zone_array<double>(out, "half_width", a.half_width);
-  write_zone_array<std::int64_t>(out, "batches", a.batches);
-  write_zone_array<std::int64_t>(out, "correlated", a.correlated);
-  write_zone_array<std::int64_t>(out, "valid", a.valid);
+  GasAverage::zone_arrays(a, [&out](const char* name, const auto& v) { write_zone_array(out, name, v); });
   out.write("average/series_uz", a.series.data(), std::size_t(a.samples), std::size_t(gas_average_zones));
 }
 
@@ -170,12 +168,7 @@ GasAverage read_average(const H5In& in) {
   a.restarts = int(in.attribute_int("average_restarts"));
   a.restarted_time = in.attribute_double("average_restarted_time");
   a.sample_interval = in.attribute_double("average_sample_interval");
-  read_zone_array<double>(in, "drift", a.drift);
-  read_zone_array<double>(in, "zone_uz", a.zone_uz);
-  read_zone_array<double>(in, "half_width", a.half_width);
-  read_zone_array<std::int64_t>(in, "batches", a.batches);
-  read_zone_array<std::int64_t>(in, "correlated", a.correlated);
-  read_zone_array<std::int64_t>(in, "valid", a.valid);
+  GasAverage::zone_arrays(a, [&in](const char* name, auto& v) { read_zone_array(in, name, v); });
   a.series = read_sized<double>(in, "average/series_uz", std::size_t(a.samples) * gas_average_zones);
   return a;
 }

@@ -68,12 +68,9 @@ void visit_spinup(Archive& ar, GasReport& g) {
   g.average_steps = steps[1];
   a.samples = steps[2];
   a.restarts = int(steps[3]);
-  ar.io_array("lattice/average/zone_uz", a.zone_uz.data(), a.zone_uz.size());
-  ar.io_array("lattice/average/half_width", a.half_width.data(), a.half_width.size());
-  ar.io_array("lattice/average/drift", a.drift.data(), a.drift.size());
-  ar.io_array("lattice/average/batches", a.batches.data(), a.batches.size());
-  ar.io_array("lattice/average/correlated", a.correlated.data(), a.correlated.size());
-  ar.io_array("lattice/average/valid", a.valid.data(), a.valid.size());
+  GasAverage::zone_arrays(a, [&ar](const char* name, auto& v) {
+    ar.io_array(std::string("lattice/average/") + name, v.data(), v.size());
+  });
   a.series.resize(std::size_t(a.samples) * gas_average_zones);
   if (!a.series.empty()) ar.io_array("lattice/average/series_uz", a.series.data(), a.series.size());
 }

@@ -50,6 +50,18 @@ struct GasAverage {
   int widest() const { return largest(half_width); }   // the zone with the widest half-width
   int drifting() const { return largest(drift); }      // the zone with the largest drift
 
+  // f(name, array) for each per-zone array, const or not: the one list that gas_field.h5 and
+  // the checkpoint store.
+  template <class Self, class F>
+  static void zone_arrays(Self& a, F&& f) {
+    f("zone_uz", a.zone_uz);
+    f("half_width", a.half_width);
+    f("drift", a.drift);
+    f("batches", a.batches);
+    f("correlated", a.correlated);
+    f("valid", a.valid);
+  }
+
  private:
   static int largest(const std::array<double, gas_average_zones>& v) {
     return int(std::max_element(v.begin(), v.end()) - v.begin());
