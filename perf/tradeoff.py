@@ -8,8 +8,9 @@ same frozen field (lattice.field_file), so the table measures the particle side.
 reference run with another seed gives the statistical noise floor: a knob whose error is below
 it cannot be told from the reference at this particle count.
 
-Writes perf/TRADEOFF.md (table, noise floor, recommendation) and perf/tradeoff.png (Pareto plot:
-wall-clock time against error in the mean draft-tube velocity).
+Writes perf/TRADEOFF.md (table, noise floor, recommendation; the lattice-resolution section that
+perf/lattice_resolution.py writes is kept) and perf/tradeoff.png (Pareto plot: wall-clock time
+against error in the mean draft-tube velocity).
 
   python3 perf/tradeoff.py [--particles N] [--time T] [--warmup W] [--cli build/release/bin/spoutflow]
 """
@@ -151,7 +152,13 @@ def main():
                   f"lost: **{best[0]}** ({best[1]['wall']:.1f} s, {R['wall'] / best[1]['wall']:.2f}x faster than the "
                   f"reference).")
     md.append("")
-    with open(os.path.join(ROOT, "perf", "TRADEOFF.md"), "w") as f:
+    path = os.path.join(ROOT, "perf", "TRADEOFF.md")
+    # The lattice-resolution section is perf/lattice_resolution.py's (hours of runs): kept as it is.
+    begin, end = "<!-- lattice-resolution:", "<!-- /lattice-resolution -->"
+    old = open(path).read() if os.path.exists(path) else ""
+    if begin in old and end in old:
+        md += [old[old.index(begin):old.index(end) + len(end)], ""]
+    with open(path, "w") as f:
         f.write("\n".join(md))
     print("\n".join(md))
 

@@ -125,6 +125,12 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/studies/wall_models/run_study.py all --cli ${_cli}
                    --scene ${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml -n 300 --time 1.5 --warmup 0.75 --threads 1
                    --force --out ${CMAKE_CURRENT_BINARY_DIR}/study-smoke)
+  # perf/lattice_resolution.py: its observed order and centreline against analytic fields, then end to end (tiny)
+  add_test(NAME perf.lattice_resolution
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lattice_resolution_test.py
+                   ${PROJECT_SOURCE_DIR}/perf/lattice_resolution.py ${_cli} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/lattice-resolution)
+  set_tests_properties(perf.lattice_resolution PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME cli.restart COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-restart -DPYTHON=${Python3_EXECUTABLE}
            -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf.py -DREADME=${PROJECT_SOURCE_DIR}/README.md
