@@ -22,7 +22,8 @@ Writes perf/lattice_resolution.png and the "Lattice resolution" section of perf/
 
   /usr/bin/python3 perf/lattice_resolution.py [--levels 16,20,24,32,40] [--particles 50000]
       [--time 15] [--warmup 7] [--threads 2] [--reuse] [--work DIR]
---reuse keeps a level's outputs already in DIR (the gas and the particle runs are resumable).
+--reuse keeps a level's outputs already in DIR (the gas and the particle runs are resumable; a level
+that failed, e.g. a jet that went unstable, is remembered in its folder's failed.txt).
 """
 import argparse
 import json
@@ -41,7 +42,10 @@ HEIGHTS = [0.005, 0.015, 0.03, 0.06, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4]   # m above
 
 def run(args, out, extra, label):
     """One spoutflow run into `out` (kept with --reuse when its summary exists); its summary and wall s."""
-    summary = os.path.join(out, "summary.json")
+    summary, failed = os.path.join(out, "summary.json"), os.path.join(out, "failed.txt")
+    if args.reuse and os.path.exists(failed):   # a level that failed stays failed (an unstable jet: rerunning costs as much)
+        with open(failed) as f:
+            return None, float("nan"), f.read().strip()
     if args.reuse and os.path.exists(summary):
         with open(summary) as f:
             s = json.load(f)
@@ -52,7 +56,11 @@ def run(args, out, extra, label):
     r = subprocess.run(cmd, capture_output=True, text=True)
     wall = time.time() - t0
     if r.returncode not in (0, 3):   # 3: particles lost to numerical failure, a result the table reports
-        return None, wall, (r.stderr.strip().splitlines() or ["(no message)"])[-1]
+        why = (r.stderr.strip().splitlines() or ["(no message)"])[-1] + f" (exit {r.returncode}, after {wall:.0f} s)"
+        os.makedirs(out, exist_ok=True)
+        with open(failed, "w") as f:
+            f.write(why + "\n")
+        return None, wall, why
     with open(summary) as f:
         s = json.load(f)
     s["_wall_s"] = wall
