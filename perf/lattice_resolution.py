@@ -145,7 +145,7 @@ def level(args, n):
         "dist_scale": L["inlet_flow_m3_per_s"]["distributor_velocity_scale"],
         "tube": tube, "tube_hw": tube_hw, "annulus": ann, "annulus_hw": ann_hw, "circ": circ, "circ_hw": circ_hw,
         "cycle": c["cycle_time"]["mean_s"] if c["cycle_time"]["count"] > 0 else nan, "cycle_hw": cycle_se(c),
-        "spinup_s": L["spinup_wall_s"], "mlups": L["spinup_mlups"], "gas_steps": L["spinup_steps"] + L["average_steps"],
+        "spinup_s": L["spinup_wall_s"], "mlups": L["spinup_mlups"], "gas_updates": (L["spinup_steps"] + L["average_steps"]) * L["cells"][0] * L["cells"][1] * L["cells"][2],
         "gas_wall": gas_wall, "rate": ps["particle_steps_per_s"], "push_wall": ps["wall_clock_s"],
         "sampler_mb": 3 * 8 * L["cells"][0] * L["cells"][1] * L["cells"][2] / 1e6,
         "inside": ps["wall_violations"], "lost": ps["fates"]["error"],
@@ -209,7 +209,7 @@ def tables(ok, args):
     for r in ok:
         md.append(f"| {r['n']} | {fmt(r['tube'], r['tube_hw'])} | {fmt(r['annulus'], r['annulus_hw'])} | "
                   f"{fmt(r['circ'], r['circ_hw'], 0)} | {fmt(r['cycle'], r['cycle_hw'])} | {r['inside']} | {r['lost']} | "
-                  f"{r['gas_steps'] * r['cells'][0] * r['cells'][1] * r['cells'][2]:.3g} | {r['spinup_s']:.1f} | {r['mlups']:.1f} | {r['rate']:.3g} | {r['push_wall']:.1f} | {r['sampler_mb']:.2f} |")
+                  f"{r['gas_updates']:.3g} | {r['spinup_s']:.1f} | {r['mlups']:.1f} | {r['rate']:.3g} | {r['push_wall']:.1f} | {r['sampler_mb']:.2f} |")
     return md
 
 
@@ -243,17 +243,21 @@ def convergence(ok):
     return md, quantities
 
 
+def decides(name):
+    """The quantities the recommendation compares: what the particles do."""
+    return name.startswith("particle") or name == "circulation rate"
+
+
 def recommend(ok, quantities):
     """The cheapest level whose particle statistics lie within 3 % of the finest level's (or within the two levels'
     combined 95 % noise where that is wider): particles are what the flagship reports."""
     finest = ok[-1]
     picks = []
-    skipped = [name for name, f, e in quantities if (name.startswith("particle") or name == "circulation rate")
-               and f(finest) != f(finest)]
+    skipped = [name for name, f, e in quantities if decides(name) and f(finest) != f(finest)]
     for r in ok:
         good = True
         for name, f, e in quantities:
-            if (not name.startswith("particle") and name != "circulation rate") or f(finest) != f(finest):
+            if not decides(name) or f(finest) != f(finest):
                 continue   # not a particle statistic, or the finest level has no value to compare with
             noise = math.hypot(e(r), e(finest)) if e(r) == e(r) and e(finest) == e(finest) else 0.0
             if not abs(f(r) - f(finest)) <= max(0.03 * abs(f(finest)), noise):   # NaN (no value) is not close
@@ -262,7 +266,7 @@ def recommend(ok, quantities):
             picks.append(r)
     # cheapest by the gas's cell updates: machine-independent (wall times move with the load), and
     # the push costs about the same at every level
-    best = min(picks, key=lambda r: r["gas_steps"] * r["cells"][0] * r["cells"][1] * r["cells"][2])
+    best = min(picks, key=lambda r: r["gas_updates"])
     return best, finest, skipped
 
 
