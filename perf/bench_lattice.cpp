@@ -21,27 +21,18 @@
 
 #include "bench_cli.hpp"
 #include "kokkos_session.hpp"
+#include "lattice_case.hpp"
 #include "lattice_solver.hpp"
 #include "stream_triad.hpp"
 
 namespace {
 
-struct AllGas {
-  KOKKOS_INLINE_FUNCTION spoutflow::SdfHit<double> query(const spoutflow::Vec3<double>&) const {
-    return {1e30, {0, 0, 1}, spoutflow::wall_vessel};
-  }
-};
-
 template <class Real>
 void bench(int n, int reps, double updates, double bandwidth, double smagorinsky, spoutflow::LatticeCollision op) {
   using namespace spoutflow;
-  LatticeBox box;
-  box.n[0] = box.n[1] = box.n[2] = n;
-  auto geom = build_lattice_geometry<Real>(AllGas{}, box, LatticeInlet{}, 1.0);
-  LatticeUnits units;
-  units.dx = units.dt = units.rho = 1.0;
-  units.tau = 0.6;
-  units.smagorinsky = smagorinsky;   // 0: plain TRT (the collision without the strain-rate moments and sqrt)
+  auto geom = build_lattice_geometry<Real>(lattice_case::AllGas{}, lattice_case::cube(n, n, n, false), LatticeInlet{}, 1.0);
+  // smagorinsky 0: plain TRT (the collision without the strain-rate moments and sqrt)
+  const LatticeUnits units = lattice_case::unit_lattice(0.6, smagorinsky);
   LatticeOptions opt;
   opt.collision = op;
   LatticeSolver<Real> s(geom, units, opt);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "lattice_case.hpp"
 #include "lattice_solver.hpp"
 
 namespace spoutflow {
@@ -74,43 +75,23 @@ inline double interpolate(const std::vector<double>& c, double w0, double w1, do
   return c[i] + (c[i + 1] - c[i]) * (g - i);
 }
 
-// Gas everywhere: the lattice faces are the walls. (At namespace scope: nvcc rejects a device
-// lambda in a template instantiated on a function-local type.)
-struct AllGas {
-  KOKKOS_INLINE_FUNCTION SdfHit<double> query(const Vec3<double>&) const { return {1e30, {0, 0, 1}, wall_vessel}; }
-};
-
 template <class Exec = Kokkos::DefaultExecutionSpace>
 CavityResult run(int n, double re, LatticeCollision op, double u_lid = 0.1, double tol = 1e-7,
                  long long max_steps = 2000000) {
   using Mem = typename Exec::memory_space;
   if (n < 8 || n % 2) throw std::invalid_argument("cavity: N must be even and >= 8");
-  LatticeBox box;
-  box.n[0] = box.n[1] = n;
-  box.n[2] = 1;
+  LatticeBox box = lattice_case::cube(n, n, 1, false);
   box.periodic[2] = true;
-  auto geom = build_lattice_geometry<double, Mem>(AllGas{}, box, LatticeInlet{}, 1.0);
-  {   // the lid: links of the top row that pull from beyond y = N become moving-wall links
-    auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), geom.bnd_cell);
-    auto kind = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), geom.bnd_kind);
-    auto uw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), geom.bnd_uw);
-    for (int b = 0; b < geom.n_boundary; ++b) {
-      const int j = (cell(b) / n) % n;
-      if (j != n - 1) continue;
-      for (int q = 0; q < d3q19::Q; ++q)
-        if (d3q19::cy(q) == -1) {   // pulls from j + 1 = N: through the lid
-          kind(b, q) = link_inlet;
-          uw(b, q) = d3q19::cx(q) * u_lid;
-        }
+  auto geom = build_lattice_geometry<double, Mem>(lattice_case::AllGas{}, box, LatticeInlet{}, 1.0);
+  // The lid: the links of the top row that pull from beyond y = N (c_qy = -1) become moving-wall links.
+  lattice_case::set_face_links(geom, [&](int, int j, int, int q, std::uint8_t& kind, double& uw) {
+    if (j == n - 1 && d3q19::cy(q) == -1) {
+      kind = link_inlet;
+      uw = d3q19::cx(q) * u_lid;
     }
-    Kokkos::deep_copy(geom.bnd_kind, kind);
-    Kokkos::deep_copy(geom.bnd_uw, uw);
-  }
-  LatticeUnits units;
-  units.dx = units.dt = units.rho = 1.0;
-  units.nu_lb = units.nu = u_lid * n / re;
-  units.tau = 3.0 * units.nu_lb + 0.5;
-  units.u_lb_max = u_lid;
+  });
+  const double nu = u_lid * n / re;
+  const LatticeUnits units = lattice_case::unit_lattice(3.0 * nu + 0.5, 0.0, u_lid);
   LatticeOptions opt;
   opt.collision = op;
   opt.interpolated_bounce_back = false;   // the faces are halfway walls; q_w = 1/2 either way

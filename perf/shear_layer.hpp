@@ -12,16 +12,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lattice_case.hpp"
 #include "lattice_solver.hpp"
 
 namespace spoutflow {
 namespace shear_layer {
-
-// Gas everywhere (every face periodic). At namespace scope: nvcc rejects a device lambda in a
-// template instantiated on a function-local type.
-struct AllGas {
-  KOKKOS_INLINE_FUNCTION SdfHit<double> query(const Vec3<double>&) const { return {1e30, {0, 0, 1}, wall_vessel}; }
-};
 
 struct Result {
   double max_energy_ratio = 0;   // largest E / E0 seen
@@ -34,17 +29,8 @@ struct Result {
 // tau0 - 1/2 = dtau, C_s = cs (0: no subgrid model), `steps` lattice steps.
 inline Result run(LatticeCollision op, double dtau, int L, double U, double cs, long long steps) {
   using Mem = Kokkos::HostSpace;
-  LatticeBox box;
-  box.n[0] = box.n[1] = L;
-  box.n[2] = 2;
-  for (bool& p : box.periodic) p = true;
-  auto geom = build_lattice_geometry<double, Mem>(AllGas{}, box, LatticeInlet{}, 1.0);
-  LatticeUnits units;
-  units.dx = units.dt = units.rho = 1.0;
-  units.tau = 0.5 + dtau;
-  units.nu_lb = units.nu = dtau / 3.0;
-  units.smagorinsky = cs;
-  units.u_lb_max = U;
+  auto geom = build_lattice_geometry<double, Mem>(lattice_case::AllGas{}, lattice_case::cube(L, L, 2, true), LatticeInlet{}, 1.0);
+  const LatticeUnits units = lattice_case::unit_lattice(0.5 + dtau, cs, U);
   LatticeOptions opt;
   opt.collision = op;
   opt.limits.max_mach = 1e9;   // the energy judges the run, not the field check

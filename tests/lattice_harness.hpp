@@ -1,34 +1,12 @@
-// lattice_harness.hpp: small lattices for the lattice tests: unit lattice units (dx = dt = rho
-// = 1, a given tau), a box of n cells, periodic or walled on every face, and gas everywhere.
+// lattice_harness.hpp: small lattices for the lattice tests, from the cases' shared pieces
+// (perf/lattice_case.hpp): gas everywhere, unit lattice units, a box of cells.
 #pragma once
-#include "lattice_geometry.hpp"
-#include "lattice_units.hpp"
+#include "lattice_case.hpp"
 
 namespace spoutflow {
 namespace test {
-
-// Gas everywhere: the lattice faces (when not periodic) are the only walls.
-struct AllGas {
-  KOKKOS_INLINE_FUNCTION SdfHit<double> query(const Vec3<double>&) const { return {1e30, {0, 0, 1}, wall_vessel}; }
-};
-
-// Lattice units = SI units (dx = dt = rho = 1) with a given tau.
-inline LatticeUnits unit_lattice(double tau, double cs = 0.0) {
-  LatticeUnits u;
-  u.dx = u.dt = u.rho = 1.0;
-  u.tau = tau;
-  u.nu_lb = u.nu = (tau - 0.5) / 3.0;
-  u.smagorinsky = cs;
-  u.u_lb_max = 0.1;
-  return u;
-}
-
-inline LatticeBox cube(int nx, int ny, int nz, bool periodic) {
-  LatticeBox b;
-  b.n[0] = nx; b.n[1] = ny; b.n[2] = nz;
-  for (bool& p : b.periodic) p = periodic;
-  return b;
-}
-
+using lattice_case::AllGas;
+using lattice_case::cube;
+using lattice_case::unit_lattice;
 }  // namespace test
 }  // namespace spoutflow
