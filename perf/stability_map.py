@@ -13,6 +13,8 @@ u_z the average found and the cost (spin-up wall s, MLUPS).
       [--smagorinsky 0.05,0.1,0.18] [--mach 0.08,0.15] [--gas-time 0.4] [--threads 2]
       [--work DIR] [--reuse] [--cli build/release/bin/spoutflow]
 Prints a markdown table (the one in perf/RESULTS.md); --reuse keeps the points already in DIR.
+Every point runs with lattice.stability_refusals = "off": the map is what those refusals are
+made of, so it must run the setups they refuse.
 """
 import argparse
 import itertools
@@ -36,7 +38,8 @@ def point(args, op, n, cs, mach):
             return json.load(f)
     sets = {"lattice.collision": f'"{op}"', "lattice.cells_across": n, "lattice.smagorinsky": cs,
             "lattice.mach_limit": mach, "lattice.spinup_time": round(max(args.gas_time - 0.05, 0.0), 6),
-            "lattice.steady_tolerance": 0.0, "lattice.average_time": 0.05, "lattice.average_tolerance": 0.0}
+            "lattice.steady_tolerance": 0.0, "lattice.average_time": 0.05, "lattice.average_tolerance": 0.0,
+            "lattice.stability_refusals": '"off"'}
     cmd = [args.cli, "run", args.scene, "--out", out, "--quiet", "--snapshots", "0", "--threads", str(args.threads),
            "--particles", "1000", "--time", "0.002", "--warmup", "0"]
     for k, v in sets.items():

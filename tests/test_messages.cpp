@@ -177,6 +177,46 @@ TEST_CASE("the scene's refusal of smagorinsky = 0 names cells_across and its lim
   }
 }
 
+// The refusals drawn from the measured stability map (perf/RESULTS.md 11, 12): at the spout
+// jet's tau0 - 1/2 ~ 2e-5 the region where every measured point blew up is refused, each with
+// the key to change; its edges (the measured stable points) and the override are not.
+TEST_CASE("a subgrid-held jet lattice in the measured unstable region is refused, its stable edges are not",
+          "[lattice][scene]") {
+  auto scene = [](const std::string& lattice) {
+    return parse_scene("[gas]\nmodel = \"lattice\"\nnozzle_velocity = 30.0\n[geometry]\nvessel_diameter = 0.15\n"
+                       "nozzle_diameter = 0.03\n[lattice]\nmach_limit = 0.08\n" + lattice,
+                       "map.toml");
+  };
+  auto refusal = [](const Scene& s) -> std::string {
+    try {
+      check_lattice(s);
+    } catch (const SceneError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string trt = refusal(scene("cells_across = 24\nsmagorinsky = 0.1\n"));
+  INFO(trt);
+  CHECK_THAT(trt, Contains("map.toml: [lattice] (cells_across = 24"));
+  CHECK_THAT(trt, Contains("with collision = \"trt\" a smagorinsky <= 0.1 was unstable"));
+  CHECK_THAT(trt, Contains("set lattice.smagorinsky >= 0.18, or lattice.collision = \"regularized\""));
+  const std::string rr = refusal(scene("cells_across = 24\nsmagorinsky = 0.02\ncollision = \"regularized\"\n"));
+  INFO(rr);
+  CHECK_THAT(rr, Contains("allowed smagorinsky >= 0.05"));
+  const std::string fine = refusal(scene("cells_across = 48\nsmagorinsky = 0.18\n"));
+  INFO(fine);
+  CHECK_THAT(fine, Contains("the jet through 9.6 cells across the nozzle was unstable"));
+  CHECK_THAT(fine, Contains("or lattice.cells_across <= 40"));
+  // the measured stable points, the regularised operator where TRT is refused, and the override
+  CHECK(refusal(scene("cells_across = 24\nsmagorinsky = 0.18\n")).empty());
+  CHECK(refusal(scene("cells_across = 40\nsmagorinsky = 0.18\n")).empty());
+  CHECK(refusal(scene("cells_across = 48\nsmagorinsky = 0.18\ncollision = \"regularized\"\n")).empty());
+  CHECK(refusal(scene("cells_across = 24\nsmagorinsky = 0.05\ncollision = \"regularized\"\n")).empty());
+  CHECK(refusal(scene("cells_across = 24\nsmagorinsky = 0.1\nstability_refusals = \"off\"\n")).empty());
+  // the default subgrid constant is on the stable side of the map
+  CHECK(refusal(scene("cells_across = 32\n")).empty());
+}
+
 TEST_CASE("the run's zone table prints a dash for an empty zone and numbers for a sampled one", "[summary]") {
   RunResult r;
   r.zones[zone_tube].samples = 100;

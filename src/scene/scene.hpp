@@ -41,8 +41,9 @@ constexpr std::int64_t max_cells_across = 1024;
 struct LatticeSpec {
   std::int64_t cells_across = 32;   // cells across the vessel diameter (dx = D / cells_across)
   double mach_limit = 0.1;          // largest inlet velocity in lattice units
-  double smagorinsky = 0.1;         // C_s of the subgrid model; 0: none (needs tau well above 1/2)
+  double smagorinsky = 0.18;        // C_s of the subgrid model; 0: none (needs tau well above 1/2)
   CollisionKind collision = CollisionKind::trt;   // the lattice collision operator (docs/physics.md 5.3)
+  bool stability_refusals = true;   // refuse what the measured stability map found unstable (scene_setup.cpp)
   BounceBack bounce_back = BounceBack::interpolated;
   GasInterpolation interpolation = GasInterpolation::trilinear;
   Coupling coupling = Coupling::frozen;

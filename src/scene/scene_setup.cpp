@@ -23,6 +23,33 @@ std::string gib(double bytes) {
   std::snprintf(buf, sizeof buf, "%.2f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
   return buf;
 }
+
+// The stability map of the spout bed's jet (perf/RESULTS.md 12a; the shear layer of 12b) as
+// refusals, where the subgrid model and not the gas's viscosity holds the lattice (tau0 - 1/2
+// below the margin the solver asks for without one). Only the measured unstable region is
+// refused; between it and the measured stable points the run's field check still guards.
+void refuse_unstable_jet(const Scene& s, const LatticeUnits& u, const std::string& where) {
+  const LatticeSpec& L = s.lattice;
+  if (!L.stability_refusals || L.smagorinsky == 0.0) return;
+  if (u.tau - 0.5 >= LatticeUnitsInput{}.min_tau_margin) return;   // the gas's viscosity holds it: not the jet's regime
+  const double nozzle_cells = s.geometry.nozzle_diameter / u.dx;
+  const std::string regime = "tau - 1/2 = " + fmt(u.tau - 0.5) + ": the subgrid model holds this lattice; ";
+  if (L.collision == CollisionKind::trt && L.smagorinsky <= 0.1)
+    throw SceneError(where + regime + "with collision = \"trt\" a smagorinsky <= 0.1 was unstable at every point "
+                     "measured (the spout jet at 24 and 32 cells across with 0.05 and 0.1, mach_limit 0.08 and 0.15; "
+                     "perf/RESULTS.md 12a): set lattice.smagorinsky >= 0.18, or lattice.collision = \"regularized\" "
+                     "(stable with 0.1 there)");
+  if (L.collision == CollisionKind::regularized && L.smagorinsky < 0.05)
+    throw SceneError(where + regime + "with collision = \"regularized\" a smagorinsky below 0.05 blew up or gained "
+                     "energy at every point measured (perf/RESULTS.md 12b): allowed smagorinsky >= 0.05 (0.1 and above "
+                     "were stable on the spout jet at 24 and 32 cells)");
+  if (L.collision == CollisionKind::trt && L.smagorinsky <= 0.18 && L.mach_limit >= 0.08 && nozzle_cells > 8.0 + 1e-9)
+    throw SceneError(where + regime + "with collision = \"trt\" the jet through " + fmt(nozzle_cells) +
+                     " cells across the nozzle was unstable (stable up to 8: the flagship's 40 cells across; lost at "
+                     "9.6, 48 cells across, with smagorinsky 0.18 and mach_limit 0.08; perf/RESULTS.md 11): set "
+                     "lattice.collision = \"regularized\" (stable at 48 cells), or lattice.cells_across <= " +
+                     fmt(std::floor(8.0 * s.geometry.vessel_diameter / s.geometry.nozzle_diameter + 1e-9)));
+}
 }  // namespace
 
 SpoutGasParams gas_params(const Scene& s) {
@@ -235,6 +262,8 @@ SceneLatticeSetup scene_lattice_setup(const Scene& s) {
                         std::to_string(out.box.n[2]) + " cells, " + gib(cells * per_cell) +
                         ") and the particles do not fit in 80 % of the " + gib(double(avail)) +
                         " available: lower lattice.cells_across");
+  // after the limits of the index and of the machine, which no choice of operator lifts
+  refuse_unstable_jet(s, out.units, where);
   return out;
 }
 
