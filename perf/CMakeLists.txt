@@ -64,7 +64,14 @@ if(SPOUTFLOW_BUILD_TESTS)
            "-DMATCH=--re.*400.*100.*1000" -P ${_expect})
   add_test(NAME perf.validate_odd_cells COMMAND ${CMAKE_COMMAND} -DCLI=${_val} -DARGS=--cells|33 -DRC=2
            "-DMATCH=--cells 33: must be even" -P ${_expect})
+  # the jet end to end on a tiny box: the table row and the plane file (its numbers: tests/test_lattice_jet.cpp)
+  add_test(NAME perf.validate_jet COMMAND ${CMAKE_COMMAND} -DCLI=${_val}
+           -DARGS=--case|jet|--jet-d|3|--jet-length|6|--jet-width|4|--jet-spinup|1|--jet-average|1|--jet-fit|2|--jet-fit-to|5|--collision|trt|--jet-csv|jet_planes.csv
+           -DRC=0 "-DMATCH=free round jet.*\\| 3 \\| [0-9.]+ \\| 60000 \\| 0.18 \\| trt \\| 13x13x18 \\|" -P ${_expect})
+  add_test(NAME perf.validate_jet_fit_range COMMAND ${CMAKE_COMMAND} -DCLI=${_val}
+           -DARGS=--case|jet|--jet-length|10|--jet-fit-to|12 -DRC=2 "-DMATCH=--jet-fit 8 --jet-fit-to 12: need" -P ${_expect})
   set_tests_properties(perf.lattice_regularized_runs perf.validate_help perf.validate_re_without_table perf.validate_odd_cells
+                       perf.validate_jet perf.validate_jet_fit_range
                        PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TIMEOUT 60
                                   ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
   set_tests_properties(perf.push_help perf.push_max_n_not_a_number perf.push_max_n_below_first_size perf.push_unknown_table
