@@ -121,72 +121,93 @@ void accumulate(const LatticeSolver<Real, Exec>& s, Means& m) {
   ++m.samples;
 }
 
-// The far-field quantities of each plane k from the means: u_c on the axis column; r_1/2 from
-// the azimuthal mean of u_z in rings 1/2 cell wide; the volume flux of the jet, sum of u_z > 0
-// within 2.5 r_1/2 (where a Gaussian profile has fallen to 1.3 %); the axial momentum flux,
-// sum(<u_z^2> + c_s^2 (rho - rho_inf)) over the plane, the pressure measured from the ambient's
-// (rho_inf: the mean of the outermost ring inside the box, where the jet has not arrived; the
-// momentum theorem of a free jet holds for p - p_inf). Also the ambient's own u_z there.
-inline void planes(const Means& m, const LatticeDims& dims, double u0, double d, double area, Result& r) {
-  const int w = dims.nx, l = dims.nz;
+// One plane's azimuthal means of u_z and rho in rings 1/2 cell wide around the axis (i, j) = (a, a).
+struct Rings {
+  int a = 0;
+  std::vector<double> uz, rho, count;
+  static int of(int a, int i, int j) { return int(2.0 * std::hypot(double(i - a), double(j - a)) + 0.5); }
+  double mean_uz(int b) const { return uz[b] / count[b]; }
+};
+
+inline Rings rings(const Means& m, const LatticeDims& dims, int k) {
+  Rings g;
+  g.a = (dims.nx - 1) / 2;
+  const int nbin = dims.nx;   // up to the box's half-width and beyond, into its corners
+  g.uz.assign(nbin, 0.0);
+  g.rho = g.count = g.uz;
   const double inv = 1.0 / double(m.samples);
-  const int a = (w - 1) / 2, nbin = w;   // rings of 1/2 cell up to the box's half-width
-  auto ring = [&](int i, int j) { return int(2.0 * std::hypot(double(i - a), double(j - a)) + 0.5); };
-  for (int k = 0; k < l; ++k) {
+  for (int j = 0; j < dims.ny; ++j)
+    for (int i = 0; i < dims.nx; ++i) {
+      const int b = Rings::of(g.a, i, j);
+      if (b >= nbin) continue;
+      const std::size_t c = std::size_t(dims.index(i, j, k));
+      g.uz[b] += m.uz[c] * inv;
+      g.rho[b] += m.rho[c] * inv;
+      g.count[b] += 1;
+    }
+  return g;
+}
+
+// r_1/2 in cells: the first ring whose mean falls below u_c / 2, interpolated linearly from the
+// ring inside it (0 when none does).
+inline double half_width(const Rings& g, double uc) {
+  for (int b = 1; b < int(g.uz.size()); ++b)
+    if (g.count[b] > 0 && g.mean_uz(b) < 0.5 * uc) {
+      int p = b - 1;
+      while (g.count[p] == 0) --p;
+      const double up = g.mean_uz(p), ub = g.mean_uz(b);
+      return 0.5 * (p + (b - p) * (up - 0.5 * uc) / (up - ub));
+    }
+  return 0.0;
+}
+
+// The far-field quantities of each plane k from the means: u_c on the axis column; r_1/2 from
+// the rings; the volume flux of the jet, sum of u_z > 0 within 2.5 r_1/2 (where a Gaussian
+// profile has fallen to 1.3 %); the axial momentum flux, sum(<u_z^2> + c_s^2 (rho - rho_inf))
+// over the plane, the pressure measured from the ambient's (rho_inf: the mean of the outermost
+// rings inside the box, radii a - 1.5 .. a cells, where the jet has not arrived; the momentum
+// theorem of a free jet holds for p - p_inf). Also the ambient's own u_z there.
+inline void planes(const Means& m, const LatticeDims& dims, double u0, double d, double area, Result& r) {
+  const double inv = 1.0 / double(m.samples);
+  for (int k = 0; k < dims.nz; ++k) {
     auto cell = [&](int i, int j) { return std::size_t(dims.index(i, j, k)); };
-    std::vector<double> sum(nbin, 0.0), rho(nbin, 0.0), cnt(nbin, 0.0);
-    for (int j = 0; j < w; ++j)
-      for (int i = 0; i < w; ++i) {
-        const int b = ring(i, j);
-        if (b >= nbin) continue;
-        sum[b] += m.uz[cell(i, j)] * inv;
-        rho[b] += m.rho[cell(i, j)] * inv;
-        cnt[b] += 1;
-      }
-    const double uc = sum[0] / cnt[0];
-    const double uc2 = m.uz2[cell(a, a)] * inv;
-    r.intensity.push_back(std::sqrt(std::max(0.0, uc2 - uc * uc)) / uc);
-    double rh = 0;   // first ring below u_c / 2, interpolated (cells)
-    for (int b = 1; b < nbin; ++b)
-      if (cnt[b] > 0 && sum[b] / cnt[b] < 0.5 * uc) {
-        int p = b - 1;
-        while (cnt[p] == 0) --p;
-        const double up = sum[p] / cnt[p], ub = sum[b] / cnt[b];
-        rh = 0.5 * (p + (b - p) * (up - 0.5 * uc) / (up - ub));
-        break;
-      }
-    double rho_inf = 0, u_inf = 0, n_inf = 0;   // the rings at radii a - 1.5 .. a cells
-    for (int b = 2 * a - 3; b < nbin && b <= 2 * a; ++b) {
-      rho_inf += rho[b]; u_inf += sum[b]; n_inf += cnt[b];
+    const Rings g = rings(m, dims, k);
+    const int a = g.a;
+    const double uc = g.mean_uz(0), uc2 = m.uz2[cell(a, a)] * inv;
+    const double rh = half_width(g, uc);
+    double rho_inf = 0, u_inf = 0, n_inf = 0;
+    for (int b = 2 * a - 3; b <= 2 * a; ++b) {
+      rho_inf += g.rho[b]; u_inf += g.uz[b]; n_inf += g.count[b];
     }
     rho_inf /= n_inf;
-    u_inf /= n_inf;
     double flux = 0, mom = 0, pres = 0, mean = 0;
-    const int jet_ring = rh > 0 ? int(2.0 * 2.5 * rh) : nbin;
-    for (int j = 0; j < w; ++j)
-      for (int i = 0; i < w; ++i) {
+    const int jet_ring = rh > 0 ? int(2.0 * 2.5 * rh) : dims.nx;
+    for (int j = 0; j < dims.ny; ++j)
+      for (int i = 0; i < dims.nx; ++i) {
         const std::size_t c = cell(i, j);
-        const double uz = m.uz[c] * inv;
-        if (uz > 0 && ring(i, j) <= jet_ring) flux += uz;
-        mom += m.uz2[c] * inv + (m.rho[c] * inv - rho_inf) / 3.0;
-        pres += (m.rho[c] * inv - rho_inf) / 3.0;
+        const double uz = m.uz[c] * inv, p = (m.rho[c] * inv - rho_inf) / 3.0;
+        if (uz > 0 && Rings::of(a, i, j) <= jet_ring) flux += uz;
+        mom += m.uz2[c] * inv + p;
+        pres += p;
         mean += uz * uz;
       }
     for (const double xp : {4.0, 8.0, 12.0, 16.0})
       if (k == int(std::lround(xp * d - 0.5))) {
         r.profile_x.push_back((k + 0.5) / d);
         r.profile.emplace_back();
-        for (int b = 0; b < nbin; ++b)
-          if (cnt[b] > 0) r.profile.back().push_back({0.5 * b / d, sum[b] / cnt[b] / uc});
+        for (int b = 0; b < int(g.uz.size()); ++b)
+          if (g.count[b] > 0) r.profile.back().push_back({0.5 * b / d, g.mean_uz(b) / uc});
       }
+    const double m0 = u0 * u0 * area;
     r.x_d.push_back((k + 0.5) / d);
     r.uc.push_back(uc / u0);
+    r.intensity.push_back(std::sqrt(std::max(0.0, uc2 - uc * uc)) / uc);
     r.r_half.push_back(rh / d);
     r.flux.push_back(flux / (u0 * area));
-    r.momentum.push_back(mom / (u0 * u0 * area));
-    r.u_ambient.push_back(u_inf / u0);
-    r.m_pressure.push_back(pres / (u0 * u0 * area));
-    r.m_mean.push_back(mean / (u0 * u0 * area));
+    r.momentum.push_back(mom / m0);
+    r.m_pressure.push_back(pres / m0);
+    r.m_mean.push_back(mean / m0);
+    r.u_ambient.push_back(u_inf / n_inf / u0);
   }
 }
 
