@@ -3,11 +3,12 @@
 // jet against Schlichting's exact solution. Used by perf/validate_lattice.cpp (--case jet) and
 // tests/test_lattice_jet.cpp.
 //
-// The classical far field (Pope 2000, Turbulent Flows, Table 5.1; Hussein, Capp &
-// George 1994, J. Fluid Mech. 258, 31): the mean centreline velocity decays as
-// U_0 / u_c = (x - x_0) / (B d) with B = 5.8 (5.0 Wygnanski & Fiedler 1969, 6.06 Panchapakesan &
-// Lumley 1993), the half-width (u = u_c / 2) grows as r_1/2 = S (x - x_0) with S = 0.094 (0.086,
-// 0.096), and the volume flux as Q / Q_0 = 0.32 x / d (Ricou & Spalding 1961). The axial momentum
+// The classical far field (Hussein, Capp & George 1994, J. Fluid Mech. 258, 31, by LDA): the mean
+// centreline velocity decays as U_0 / u_c = (x - x_0) / (B d) with B = 5.8, the half-width
+// (u = u_c / 2) grows as r_1/2 = S (x - x_0) with S = 0.094 (other measurements, tabled by Pope
+// 2000, Turbulent Flows, Table 5.1, spread B over about 5-6 and S over about 0.086-0.102;
+// Panchapakesan & Lumley 1993: 6.06, 0.096), and the volume flux as Q / Q_0 = 0.32 x / d
+// (Ricou & Spalding 1961). The axial momentum
 // flux, mean plus turbulent plus pressure, stays the nozzle's (no wall, no pressure gradient).
 // A laminar jet's far field is Schlichting's (below), fixed by its momentum flux and viscosity.
 //
@@ -37,7 +38,7 @@ struct Params {
   double re = 6e4;              // U_0 d / nu (the flagship's nozzle: 30 m/s x 30 mm / 1.5e-5 m^2/s)
   double cs = 0.18;             // Smagorinsky constant (the flagship's)
   LatticeCollision op = LatticeCollision::trt;
-  double length_d = 16, width_d = 10;   // box, in nozzle diameters (12 x 12 x 20 changed B by 8 %: RESULTS 13)
+  double length_d = 16, width_d = 10;   // box, in nozzle diameters (12 x 12 x 20 changed B by 5-9 %: RESULTS 13)
   double spinup = 8, average = 8;       // flow-through times L / U_0
   int sample_every = 10;
   double fit_lo = 8, fit_hi = 14;       // x / d range of the far-field fits (the top outlet's influence beyond)
@@ -54,16 +55,16 @@ struct Result {
   std::vector<double> m_mean, m_pressure;   // the parts of M / M_0: sum of <u_z>^2, the pressure term
   std::vector<double> intensity;            // sqrt(<u_z^2> - <u_z>^2) / <u_z> on the axis
   double axis_intensity = 0;                // its mean over the fit range (a turbulent jet's: ~0.25)
-  // radial profiles at x / d = 4, 8, 12, 16 (the planes nearest): x / d, then (r / d, u_z / u_c) per ring
+  // radial profiles at x / d = 4, 8, 12, 14 (the planes nearest): x / d, then (r / d, u_z / u_c) per ring
   std::vector<double> profile_x;
   std::vector<std::vector<std::pair<double, double>>> profile;
   double B = 0, x0_d = 0, S = 0, entrainment = 0;        // fits over [fit_lo, fit_hi]
   double momentum_min = 0, momentum_max = 0, momentum_mean = 0;   // M / M_0 over the fit range
-  // B and the entrainment rate for the jet's own momentum flux M, not the nominal top hat's M_0
-  // (the far field knows only M: U_0 d -> U_0 d sqrt(M / M_0)): the staircase
-  // nozzle's exit profile is not a top hat, so M differs from U_0^2 x area.
+  // B and the entrainment rate for the jet's own momentum flux M, not the nominal top hat's
+  // M_0 = U_0^2 x area (the far field knows only M): U_0 d -> U_0 d_M with d_M = d_eff
+  // sqrt(M / M_0), the top hat at U_0 that carries M. The lattice jets carry 0.4-0.9 of M_0.
   double B_momentum = 0, entrainment_momentum = 0;
-  double uc_exit = 0;                                    // u_c / U_0 one diameter above the nozzle
+  double uc_exit = 0;                                    // u_c / U_0 at plane k = d (x = d + 1/2 cells)
   // Schlichting's laminar round jet at the lattice's viscosity nu and the jet's measured momentum
   // flux K (lattice units): B, S and the entrainment rate it predicts, and the viscosity each of
   // the fitted B, S and entrainment rate would imply in a laminar jet, over the lattice's nu.
@@ -132,7 +133,7 @@ struct Rings {
 inline Rings rings(const Means& m, const LatticeDims& dims, int k) {
   Rings g;
   g.a = (dims.nx - 1) / 2;
-  const int nbin = dims.nx;   // up to the box's half-width and beyond, into its corners
+  const int nbin = dims.nx;   // rings up to radius a, the box's half-width (its corners left out)
   g.uz.assign(nbin, 0.0);
   g.rho = g.count = g.uz;
   const double inv = 1.0 / double(m.samples);
@@ -191,7 +192,7 @@ inline void planes(const Means& m, const LatticeDims& dims, double u0, double d,
         pres += p;
         mean += uz * uz;
       }
-    for (const double xp : {4.0, 8.0, 12.0, 16.0})
+    for (const double xp : {4.0, 8.0, 12.0, 14.0})
       if (k == int(std::lround(xp * d - 0.5))) {
         r.profile_x.push_back((k + 0.5) / d);
         r.profile.emplace_back();
@@ -237,8 +238,11 @@ inline void far_field(Result& r) {
   }
   r.momentum_mean /= n_fit;
   r.axis_intensity /= n_fit;
-  r.B_momentum = r.B / std::sqrt(r.momentum_mean);
-  r.entrainment_momentum = r.entrainment / std::sqrt(r.momentum_mean);
+  // B = u_c (x - x0) / (U_0 d) -> u_c (x - x0) / (U_0 d_M); E = (dQ/dx) d / (U_0 area) -> (dQ/dx) d_M /
+  // (U_0 pi d_M^2 / 4), with area = pi d_eff^2 / 4 and d_M = d_eff sqrt(M / M_0)
+  const double d_m = r.d_eff * std::sqrt(r.momentum_mean);
+  r.B_momentum = r.B * r.p.d / d_m;
+  r.entrainment_momentum = r.entrainment * r.d_eff * r.d_eff / (r.p.d * d_m);
 }
 
 // Schlichting's jet at the lattice's nu and the measured K = (M / M_0) U_0^2 area, and the

@@ -111,16 +111,16 @@ bool jet_table(const std::vector<double>& ds, const std::vector<double>& res, co
   using namespace spoutflow;
   std::printf("\n# free round jet, U_0 = %.2f (lattice), box %g d x %g d x %g d (open sides and top), %s; spin-up %g "
               "and average %g flow-through times L/U_0; fits over x/d in [%g, %g]\n"
-              "# turbulent far field (Hussein et al. 1994; Wygnanski & Fiedler 1969; Panchapakesan & Lumley 1993; "
-              "Ricou & Spalding 1961): B = 5.8 (5.0-6.1), S = dr_1/2/dx = 0.094 (0.086-0.096), E = dQ/Q0 per d = "
+              "# turbulent far field (Hussein et al. 1994 by LDA, other measurements in Pope 2000, Table 5.1; "
+              "Ricou & Spalding 1961): B = 5.8 (about 5-6), S = dr_1/2/dx = 0.094 (about 0.086-0.102), E = dQ/Q0 per d = "
               "0.32, u'/u_c on the axis about 0.25; M constant along x. B_M, E_M: B and E for the jet's own momentum "
-              "flux M (U_0 d -> U_0 d sqrt(M/M0)).\n"
+              "flux M (U_0 d -> U_0 d_eff sqrt(M/M0)).\n"
               "# laminar: Schlichting's jet at the lattice's nu and the measured M (B, S, E), and the viscosity that "
               "the fitted B, S, E imply in a laminar jet, over the lattice's nu\n",
               base.u0, base.width_d, base.width_d, base.length_d, precision.c_str(), base.spinup, base.average,
               base.fit_lo, base.fit_hi);
   std::printf("| d (cells) | d_eff | Re | C_s | collision | box | tau | steps | s | B | B_M | x0/d | S | E | E_M | M/M0 | "
-              "u'/u_c on the axis | u_c/U0 at 1 d | Schlichting B / S / E | nu_eff/nu from B / S / E |\n");
+              "u'/u_c on the axis | u_c/U0 at x = d + 1/2 cell | Schlichting B / S / E | nu_eff/nu from B / S / E |\n");
   std::printf("|--:|--:|--:|--:|:--|:--|--:|--:|--:|--:|--:|--:|--:|--:|--:|:--|--:|--:|:--|:--|\n");
   std::string profiles = "d,re,cs,collision,x_over_d,r_over_d,uz_over_uc\n";
   std::string planes = "d,re,cs,collision,x_over_d,uc_over_u0,r_half_over_d,q_over_q0,m_over_m0,m_mean_over_m0,"
@@ -212,7 +212,7 @@ int run(int argc, char** argv) {
   app.add_option("--jet-fit", jet.fit_lo, "jet: far-field fits from this x/d ...")->check(CLI::Range(1.0, 100.0));
   app.add_option("--jet-fit-to", jet.fit_hi, "jet: ... to this x/d")->check(CLI::Range(1.0, 100.0));
   app.add_option("--jet-csv", jet_csv, "jet: write u_c, r_1/2, Q and M per plane to this file");
-  app.add_option("--jet-profiles", jet_profiles, "jet: write the radial profiles u_z / u_c at x/d = 4, 8, 12, 16 to this file");
+  app.add_option("--jet-profiles", jet_profiles, "jet: write the radial profiles u_z / u_c at x/d = 4, 8, 12, 14 to this file");
   std::vector<std::string> kokkos_args;
   if (const auto stop = parse_bench_args(app, argc, argv, "spoutflow_validate_lattice", kokkos_args)) return *stop;
   for (int n : cells)

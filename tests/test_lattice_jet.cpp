@@ -1,6 +1,6 @@
 // test_lattice_jet.cpp: the free round jet of perf/free_jet.hpp. Its far-field analysis, on an
 // analytic self-similar jet, returns the decay constant, virtual origin and spreading rate it
-// was built with; and a laminar lattice jet (both operators) decays, spreads and entrains as
+// was built with (and its B_M and entrainment rate, from the Gaussian's integrals); and a laminar lattice jet (both operators) decays, spreads and entrains as
 // Schlichting's exact solution says at the lattice's viscosity. The turbulent jet at the
 // flagship's Reynolds number against the classical values: perf/validate_lattice.cpp --case jet.
 #include <catch2/catch.hpp>
@@ -16,10 +16,10 @@
 using namespace spoutflow;
 
 TEST_CASE("jet: the far-field fits return B, x0 and S of an analytic self-similar jet", "[lattice]") {
-  // u_z = U_0 B d / (x - x_0) exp(-ln 2 (r / r_1/2)^2), r_1/2 = S (x - x_0), on a 41 x 41 x 120 box
+  // u_z = U_0 B d / (x - x_0) exp(-ln 2 (r / r_1/2)^2), r_1/2 = S (x - x_0), on an 81 x 81 x 120 box
   // with d = 6 cells; its momentum flux is the same on every plane (u_c r_1/2 is constant).
   const double B = 5.8, x0 = -2.0, S = 0.094, d = 6.0, u0 = 0.08;
-  const LatticeDims dims{41, 41, 120};
+  const LatticeDims dims{81, 81, 120};   // wide enough for 2.5 r_1/2 (28 cells at the top)
   jet::Means m;
   m.samples = 1;
   m.uz.assign(std::size_t(dims.ncell()), 0.0);
@@ -28,12 +28,14 @@ TEST_CASE("jet: the far-field fits return B, x0 and S of an analytic self-simila
   for (int k = 0; k < dims.nz; ++k)
     for (int j = 0; j < dims.ny; ++j)
       for (int i = 0; i < dims.nx; ++i) {
-        const double x = k + 0.5 - x0 * d, r = std::hypot(i - 20.0, j - 20.0);
+        const double x = k + 0.5 - x0 * d, r = std::hypot(i - 40.0, j - 40.0);
         const double u = u0 * B * d / x * std::exp(-std::log(2.0) * std::pow(r / (S * x), 2));
         m.uz[std::size_t(dims.index(i, j, k))] = u;
         m.uz2[std::size_t(dims.index(i, j, k))] = u * u;
       }
   jet::Result r;
+  r.p.d = d;
+  r.d_eff = d;   // the nominal area below
   r.p.fit_lo = 8;
   r.p.fit_hi = 18;
   jet::planes(m, dims, u0, d, 3.141592653589793 * d * d / 4, r);
@@ -45,6 +47,12 @@ TEST_CASE("jet: the far-field fits return B, x0 and S of an analytic self-simila
   CHECK(r.S == Approx(S).epsilon(0.03));      // r_1/2 from rings 1/2 cell wide, linearly interpolated
   CHECK(r.momentum_max / r.momentum_min < 1.03);
   CHECK(r.axis_intensity == Approx(0.0).margin(1e-6));   // a steady field has no fluctuation
+  // The Gaussian's own integrals: Q = u_c pi r_1/2^2 / ln 2 (98.7 % of it within 2.5 r_1/2), so
+  // E = 4 B S^2 x 0.987 / ln 2; M = u_c^2 pi r_1/2^2 / (2 ln 2), so the top hat at U_0 carrying M
+  // has d_M / d = B S sqrt(2 / ln 2) and B_M = B d / d_M = sqrt(ln 2 / 2) / S.
+  const double ln2 = std::log(2.0);
+  CHECK(r.entrainment == Approx(4 * B * S * S * (1 - std::pow(2.0, -6.25)) / ln2).epsilon(0.05));
+  CHECK(r.B_momentum == Approx(std::sqrt(ln2 / 2) / S).epsilon(0.03));
 }
 
 TEST_CASE("jet: a laminar lattice jet (Re 100) has Schlichting's decay, spreading and entrainment, TRT and regularised",
@@ -70,9 +78,10 @@ TEST_CASE("jet: a laminar lattice jet (Re 100) has Schlichting's decay, spreadin
                 "M/M0 %.3f-%.3f, u'/u_c %.4f, %.1f s\n",
                 op == LatticeCollision::trt ? "TRT" : "regularised", r.B, r.laminar_B, r.S, r.laminar_S, r.entrainment,
                 r.laminar_entrainment, r.momentum_min, r.momentum_max, r.axis_intensity, r.seconds);
-    CHECK(r.B == Approx(r.laminar_B).epsilon(0.1));
-    CHECK(r.S == Approx(r.laminar_S).epsilon(0.1));
-    CHECK(r.entrainment == Approx(r.laminar_entrainment).epsilon(0.15));
+    // measured within 1.7, 5.7 and 1.7 % (TRT's S the farthest): a viscosity 10 % off fails B or E
+    CHECK(r.B == Approx(r.laminar_B).epsilon(0.05));
+    CHECK(r.S == Approx(r.laminar_S).epsilon(0.08));
+    CHECK(r.entrainment == Approx(r.laminar_entrainment).epsilon(0.05));
     CHECK(r.momentum_max / r.momentum_min < 1.06);   // the momentum theorem, in a finite open box
     CHECK(r.axis_intensity < 0.01);                  // steady
   }

@@ -182,9 +182,9 @@ TEST_CASE("the scene's refusal of smagorinsky = 0 names cells_across and its lim
 // the key to change; its edges (the measured stable points) and the override are not.
 TEST_CASE("a subgrid-held jet lattice in the measured unstable region is refused, its stable edges are not",
           "[lattice][scene]") {
-  auto scene = [](const std::string& lattice) {
+  auto scene = [](const std::string& lattice, const std::string& mach = "0.08") {
     return parse_scene("[gas]\nmodel = \"lattice\"\nnozzle_velocity = 30.0\n[geometry]\nvessel_diameter = 0.15\n"
-                       "nozzle_diameter = 0.03\n[lattice]\nmach_limit = 0.08\n" + lattice,
+                       "nozzle_diameter = 0.03\n[lattice]\nmach_limit = " + mach + "\n" + lattice,
                        "map.toml");
   };
   auto refusal = [](const Scene& s) -> std::string {
@@ -199,7 +199,8 @@ TEST_CASE("a subgrid-held jet lattice in the measured unstable region is refused
   INFO(trt);
   CHECK_THAT(trt, Contains("map.toml: [lattice] (cells_across = 24"));
   CHECK_THAT(trt, Contains("with collision = \"trt\" a smagorinsky <= 0.1 was unstable"));
-  CHECK_THAT(trt, Contains("set lattice.smagorinsky >= 0.18, or lattice.collision = \"regularized\""));
+  CHECK_THAT(trt, Contains("allowed smagorinsky > 0.1 (0.18 was stable at 24-40 cells), or lattice.collision = "
+                           "\"regularized\""));
   const std::string rr = refusal(scene("cells_across = 24\nsmagorinsky = 0.02\ncollision = \"regularized\"\n"));
   INFO(rr);
   CHECK_THAT(rr, Contains("allowed smagorinsky >= 0.05"));
@@ -215,6 +216,18 @@ TEST_CASE("a subgrid-held jet lattice in the measured unstable region is refused
   CHECK(refusal(scene("cells_across = 24\nsmagorinsky = 0.1\nstability_refusals = \"off\"\n")).empty());
   // the default subgrid constant is on the stable side of the map
   CHECK(refusal(scene("cells_across = 32\n")).empty());
+  // only the measured region: between it and the stable points, at Mach limits not mapped, and
+  // where the gas's viscosity holds the lattice (a slow jet on a fine lattice, 19 cells across
+  // the nozzle, dt 5e-4 s: tau - 1/2 = 3 nu dt / dx^2 = 0.0092)
+  CHECK(refusal(scene("cells_across = 24\nsmagorinsky = 0.12\n")).empty());
+  CHECK(refusal(scene("cells_across = 24\nsmagorinsky = 0.1\n", "0.05")).empty());
+  CHECK(refusal(scene("cells_across = 48\nsmagorinsky = 0.25\n")).empty());
+  CHECK(refusal(scene("cells_across = 48\nsmagorinsky = 0.18\n", "0.05")).empty());
+  CHECK(refusal(parse_scene("[run]\ndt = 5e-4\n[gas]\nmodel = \"lattice\"\nnozzle_velocity = 0.2\n"
+                            "annulus_velocity = 0.01\n[geometry]\nvessel_diameter = 0.15\nnozzle_diameter = 0.03\n"
+                            "[lattice]\ncells_across = 96\nmach_limit = 0.08\nsmagorinsky = 0.02\n",
+                            "slow.toml"))
+            .empty());
 }
 
 TEST_CASE("the run's zone table prints a dash for an empty zone and numbers for a sampled one", "[summary]") {

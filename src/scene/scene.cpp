@@ -589,16 +589,16 @@ const std::vector<Section>& schema() {
                         "velocity: the Mach number is this / c_s, 1.73 times it)"),
              real("smagorinsky", between(0.0, 0.5), "", SCENE_FIELD(lattice.smagorinsky))
                  .means("C_s of the Smagorinsky subgrid model; 0: none, which needs tau - 1/2 >= 0.005 (a very fine lattice); "
-                        "0.18: stable on the spout jet at 24-40 cells with either operator (perf/RESULTS.md 12a)"),
+                        "0.18: stable on the spout jet at 24-40 cells with trt, 24-48 with regularized (perf/RESULTS.md 12a)"),
              choice("collision", {CollisionKind::trt, CollisionKind::regularized}, SCENE_FIELD(lattice.collision))
                  .means("lattice collision operator: TRT, or recursive-regularised (ghost moments reset each step: stable "
                         "on the flagship's jet at 48 cells and with a smaller smagorinsky than TRT, not everywhere; "
                         "docs/physics.md 5.3a)"),
              flag("stability_refusals", "off", "on", SCENE_FIELD(lattice.stability_refusals))
                  .means("on: refuse a subgrid-held jet lattice in the region the measured stability map found unstable "
-                        "(trt with smagorinsky <= 0.1, or beyond 8 cells across the nozzle; regularized below 0.05; "
-                        "perf/RESULTS.md 12); off: run it anyway, the field check stops it if it blows up (for "
-                        "measuring the map)"),
+                        "(trt with smagorinsky <= 0.1, or beyond 8 cells across the nozzle, at mach_limit >= 0.08; "
+                        "regularized below 0.05; perf/RESULTS.md 12); off: run it anyway, the field check stops it if "
+                        "it blows up (for measuring the map)"),
              choice("bounce_back", {BounceBack::interpolated, BounceBack::simple}, SCENE_FIELD(lattice.bounce_back))
                  .means("lattice walls: interpolated bounce-back at the SDF's wall distance, or simple (halfway) (docs/physics.md 5.7)"),
              choice("interpolation", {GasInterpolation::trilinear, GasInterpolation::nearest},

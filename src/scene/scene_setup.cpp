@@ -34,11 +34,11 @@ void refuse_unstable_jet(const Scene& s, const LatticeUnits& u, const std::strin
   if (u.tau - 0.5 >= LatticeUnitsInput{}.min_tau_margin) return;   // the gas's viscosity holds it: not the jet's regime
   const double nozzle_cells = s.geometry.nozzle_diameter / u.dx;
   const std::string regime = "tau - 1/2 = " + fmt(u.tau - 0.5) + ": the subgrid model holds this lattice; ";
-  if (L.collision == CollisionKind::trt && L.smagorinsky <= 0.1)
-    throw SceneError(where + regime + "with collision = \"trt\" a smagorinsky <= 0.1 was unstable at every point "
-                     "measured (the spout jet at 24 and 32 cells across with 0.05 and 0.1, mach_limit 0.08 and 0.15; "
-                     "perf/RESULTS.md 12a): set lattice.smagorinsky >= 0.18, or lattice.collision = \"regularized\" "
-                     "(stable with 0.1 there)");
+  if (L.collision == CollisionKind::trt && L.smagorinsky <= 0.1 && L.mach_limit >= 0.08)
+    throw SceneError(where + regime + "with collision = \"trt\" a smagorinsky <= 0.1 was unstable at every point of "
+                     "the spout jet measured (24 cells across with 0.05 and 0.1 at mach_limit 0.08 and 0.15, 32 cells "
+                     "at 0.08; perf/RESULTS.md 12a): allowed smagorinsky > 0.1 (0.18 was stable at 24-40 cells), or "
+                     "lattice.collision = \"regularized\" (stable with 0.1 there)");
   if (L.collision == CollisionKind::regularized && L.smagorinsky < 0.05)
     throw SceneError(where + regime + "with collision = \"regularized\" a smagorinsky below 0.05 blew up or gained "
                      "energy at every point measured (perf/RESULTS.md 12b): allowed smagorinsky >= 0.05 (0.1 and above "
