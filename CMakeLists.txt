@@ -38,6 +38,24 @@ if(NOT "OPENMP" IN_LIST Kokkos_DEVICES AND NOT "CUDA" IN_LIST Kokkos_DEVICES)
                   "Run tools/bootstrap.sh to build Kokkos with OpenMP.")
 endif()
 
+# MPI (Debian's Open MPI, libopenmpi-dev): a run on several ranks (mpirun -np R spoutflow run ...).
+# AUTO (the default) builds with MPI where it is found; OFF builds the same engine for one process.
+set(SPOUTFLOW_MPI AUTO CACHE STRING "Build with MPI: AUTO (where found), ON or OFF")
+set_property(CACHE SPOUTFLOW_MPI PROPERTY STRINGS AUTO ON OFF)
+enable_language(C)   # FindMPI's C component, and FindHDF5's probe
+if(NOT SPOUTFLOW_MPI STREQUAL "OFF")
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+if(SPOUTFLOW_MPI STREQUAL "ON" AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "spoutflow: SPOUTFLOW_MPI is ON but no MPI was found: install libopenmpi-dev "
+                      "(tools/bootstrap.sh does) or configure with -DSPOUTFLOW_MPI=OFF")
+endif()
+set(SPOUTFLOW_WITH_MPI OFF)
+if(MPI_C_FOUND AND NOT SPOUTFLOW_MPI STREQUAL "OFF")
+  set(SPOUTFLOW_WITH_MPI ON)
+endif()
+message(STATUS "spoutflow: MPI ${SPOUTFLOW_WITH_MPI} (SPOUTFLOW_MPI=${SPOUTFLOW_MPI}; MPI ${MPI_C_VERSION})")
+
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 

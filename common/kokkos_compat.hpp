@@ -66,6 +66,9 @@ inline std::string num_threads_flag(int n) {
 #endif
 }
 
+// The flag that picks the GPU (3.4 to 5.x: --kokkos-device-id; 3.4 also took --kokkos-device).
+inline std::string device_id_flag(int id) { return "--kokkos-device-id=" + std::to_string(id); }
+
 // Kokkos 3.4 has no Kokkos::Profiling::ScopedRegion.
 class ScopedRegion {
  public:

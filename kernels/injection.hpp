@@ -1,5 +1,6 @@
 // injection.hpp: places N particles in a region of the bed with the counter-based RNG keyed by
 // (seed, particle id), uniformly in volume, never inside or touching a wall (phi >= r (1 + margin)).
+// A rank injects its block of ids (first_id on): particle k is the same wherever it is placed.
 #pragma once
 #include <cstdint>
 #include "counter_rng.hpp"
@@ -22,7 +23,7 @@ constexpr int injection_attempts = 64;   // rejection-sampling tries per particl
 // left with status_error); a non-zero count means the region is (nearly) all wall.
 template <class Exec, class Real, class Mem, class Bed>
 std::int64_t inject_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& bed,
-                              const InjectionRegion& reg, std::uint64_t seed) {
+                              const InjectionRegion& reg, std::uint64_t seed, std::uint64_t first_id = 0) {
   const auto x = p.x, y = p.y, z = p.z, vx = p.vx, vy = p.vy, vz = p.vz, dia = p.d;
   const auto id = p.id, impacts = p.impacts;              // uint32 (one type per auto declaration)
   const auto status = p.status, last_wall = p.last_wall;  // uint8
@@ -31,7 +32,8 @@ std::int64_t inject_particles(const Exec& exec, const ParticleStore<Real, Mem>& 
   auto kernel = KOKKOS_LAMBDA(const std::size_t i, std::int64_t& nfail) {
     const Real rp = Real(0.5 * R.diameter);
     const Real need = rp * Real(1.0 + R.clearance);
-    const CounterRng rng(seed, i, 0, /*stream: injection*/ 1);
+    const std::uint64_t k_id = first_id + i;
+    const CounterRng rng(seed, k_id, 0, /*stream: injection*/ 1);
     bool placed = false;
     Vec3<Real> pos{Real(0), Real(0), Real(0)};
     for (int k = 0; k < injection_attempts && !placed; ++k) {
@@ -46,7 +48,7 @@ std::int64_t inject_particles(const Exec& exec, const ParticleStore<Real, Mem>& 
     x(i) = pos.x; y(i) = pos.y; z(i) = pos.z;
     vx(i) = Real(R.velocity[0]); vy(i) = Real(R.velocity[1]); vz(i) = Real(R.velocity[2]);
     dia(i) = Real(R.diameter);
-    id(i) = std::uint32_t(i);
+    id(i) = std::uint32_t(k_id);
     impacts(i) = 0;
     last_wall(i) = 255;
     status(i) = placed ? std::uint8_t(status_active) : std::uint8_t(status_error);

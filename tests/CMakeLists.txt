@@ -151,6 +151,29 @@ if(Python3_FOUND)
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-restart -DPYTHON=${Python3_EXECUTABLE}
            -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf.py -DREADME=${PROJECT_SOURCE_DIR}/README.md
            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.cmake)
+  # MPI: the same tables on 1, 2 and 3 ranks (3: uneven blocks) for each gas, and failures on 2 ranks
+  # that end every rank with one message (tests/mpi_ranks.py); one OpenMP thread per rank.
+  if(SPOUTFLOW_WITH_MPI AND MPIEXEC_EXECUTABLE)
+    set(_mpi_ranks ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.py)
+    set(_small ${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_small.toml)
+    set(_transient ${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_transient.toml)
+    add_test(NAME mpi.identity_analytic COMMAND ${_mpi_ranks} identity ${_cli} ${MPIEXEC_EXECUTABLE}
+             ${CMAKE_CURRENT_BINARY_DIR}/mpi-analytic ${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml
+             -n 301 --time 0.4 --warmup 0.2 --snapshots 0.1)
+    add_test(NAME mpi.identity_frozen_lattice COMMAND ${_mpi_ranks} identity ${_cli} ${MPIEXEC_EXECUTABLE}
+             ${CMAKE_CURRENT_BINARY_DIR}/mpi-frozen ${_small} -n 400 --time 0.1 --warmup 0.05)
+    add_test(NAME mpi.identity_transient COMMAND ${_mpi_ranks} identity ${_cli} ${MPIEXEC_EXECUTABLE}
+             ${CMAKE_CURRENT_BINARY_DIR}/mpi-transient ${_transient} -n 400 --time 0.05 --warmup 0.02 --snapshots 0.01)
+    add_test(NAME mpi.identity_two_way COMMAND ${_mpi_ranks} identity ${_cli} ${MPIEXEC_EXECUTABLE}
+             ${CMAKE_CURRENT_BINARY_DIR}/mpi-two-way ${_transient} -n 400 --time 0.05 --warmup 0.02
+             --set lattice.coupling=two-way)
+    add_test(NAME mpi.failure COMMAND ${_mpi_ranks} failure ${_cli} ${MPIEXEC_EXECUTABLE}
+             ${CMAKE_CURRENT_BINARY_DIR}/mpi-failure ${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml)
+    set_tests_properties(mpi.identity_analytic mpi.identity_frozen_lattice mpi.identity_transient mpi.identity_two_way
+                         mpi.failure PROPERTIES PROCESSORS 2 TIMEOUT 900)
+  else()
+    message(WARNING "spoutflow: built without MPI (or no mpiexec): the mpi.* tests are not registered")
+  endif()
   # every spoutflow command in the README's code blocks, run (small) from a folder like the repository root
   add_test(NAME docs.readme_commands
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.py ${PROJECT_SOURCE_DIR}/README.md

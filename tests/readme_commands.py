@@ -9,7 +9,9 @@ Which commands, and how:
   sets them; compare: also --time 0.02). A run or compare of a scene with the lattice gas takes
   the lattice's spin-up (minutes) whatever the particle count, so for those `validate` with the
   same arguments runs instead, which makes every check `run` makes before it starts. Each such
-  substitution is printed.
+  substitution is printed. A line `mpirun -np N build/release/bin/spoutflow ...` (or mpiexec -n N)
+  runs so on N ranks, one OpenMP thread each (with --oversubscribe, and --allow-run-as-root as
+  root); where this build has no MPI it fails.
 - Blocks whose first line starts with `$ `: an example session. Each `$ ` line runs exactly as
   written; the lines after it, up to the next `$ ` line, are what it prints: each must appear
   in its stdout in that order, one after the other, except that a line `...` stands for any
@@ -44,10 +46,27 @@ def code_blocks(text):
     return blocks
 
 
+MPI_LAUNCHERS = ("mpirun", "mpiexec")
+
+
 def sh_commands(line):
-    """The spoutflow commands of one shell line (its `&&` parts, the comment cut off)."""
+    """The spoutflow commands of one shell line (its `&&` parts, the comment cut off); one under
+    `mpirun -np N` keeps that prefix."""
     line = line.split("#", 1)[0]
-    return [shlex.split(p) for p in line.split("&&") if p.split()[:1] == [CLI]]
+    out = []
+    for p in line.split("&&"):
+        w = shlex.split(p)
+        if w[:1] == [CLI] or (w[:1] and w[0] in MPI_LAUNCHERS and len(w) > 3 and w[1] in ("-n", "-np") and w[3] == CLI):
+            out.append(w)
+    return out
+
+
+def mpi_prefix(argv):
+    """(launcher prefix as run here, the spoutflow command) of a README command."""
+    if argv[0] not in MPI_LAUNCHERS:
+        return [], argv
+    prefix = ["mpiexec", "-n", argv[2], "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+    return prefix, argv[3:]
 
 
 def scene_gas(path, depth=0):
@@ -77,7 +96,8 @@ def small(argv):
 
 
 def run(argv):
-    r = subprocess.run(argv, capture_output=True, text=True, timeout=300)
+    env = dict(os.environ, OMP_NUM_THREADS="1") if argv[0] == "mpiexec" else None
+    r = subprocess.run(argv, capture_output=True, text=True, timeout=300, env=env)
     return r.returncode, r.stdout, r.stderr
 
 
@@ -110,7 +130,9 @@ def check_sh(lines):
     n = 0
     for line in lines:
         for argv in sh_commands(line):
-            cmd, note = small(argv)
+            prefix, command = mpi_prefix(argv)
+            cmd, note = small(command)
+            cmd = prefix + cmd
             print("$ " + shlex.join(argv) + (f"    [{note}]" if note else ""))
             rc, out, err = run(cmd)
             if rc != 0:

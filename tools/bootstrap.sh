@@ -44,7 +44,7 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 
 PKGS=(build-essential cmake pkg-config git xz-utils dpkg-dev
-      libeigen3-dev libhdf5-dev hdf5-tools catch2 libtomlplusplus-dev libcli11-dev
+      libeigen3-dev libhdf5-dev hdf5-tools libopenmpi-dev openmpi-bin catch2 libtomlplusplus-dev libcli11-dev
       libbenchmark-dev python3 python3-numpy python3-matplotlib python3-h5py)
 
 install_packages() {

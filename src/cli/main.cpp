@@ -2,6 +2,8 @@
 // measurements, validate a scene, list the scene keys, print the version.
 // Exit codes: 0 success, 2 bad input (scene or command line), 3 numerical failure (particles
 // became non-finite or ended inside a wall), 4 I/O failure, 5 not enough memory.
+// Under mpirun every rank runs `run` on its block of the particles; only the first rank prints
+// and writes, and a failure on any rank ends every rank with its code and one message.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -16,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "collective_failure.hpp"
+#include "communicator.hpp"
 #include "json_text.hpp"
 #include "kokkos_session.hpp"
 #include "output_folder.hpp"
@@ -179,14 +183,15 @@ void remove_earlier_run(const std::string& dir, const std::vector<std::string>& 
 int do_run(const std::string& program, RunArgs a, const std::vector<std::string>& kokkos_args) {
   spoutflow::Scene s = spoutflow::load_scene(a.scene, a.settings);
   apply_overrides(s, a);
-  spoutflow::KokkosSession kokkos(a.threads, kokkos_args);
+  const spoutflow::Communicator& ranks = spoutflow::Communicator::world();
+  spoutflow::KokkosSession kokkos(a.threads, kokkos_args, ranks.size() > 1 ? ranks.node_rank() : -1);
   refuse_ignored(kokkos);   // before the output folder is touched
-  spoutflow::prepare_output_dir(s.output_dir);
   spoutflow::RunOptions opts;
-  opts.quiet = a.quiet;
+  opts.quiet = a.quiet || !ranks.root();
   opts.write_outputs = true;
   opts.restart_from = a.restart;
-  const spoutflow::RunResult r = spoutflow::run_scene(s, opts);
+  const spoutflow::RunResult r = spoutflow::run_scene(s, opts);   // makes the output folder (the first rank)
+  if (!ranks.root()) return r.errors > 0 || r.wall_violations > 0 ? exit_numerics : exit_ok;
   remove_earlier_run(s.output_dir, write_run_outputs(s.output_dir, r), r.kept_through_step);
   const std::string path = s.output_dir + "/summary.json";
   if (!a.quiet) std::cerr << "\n";
@@ -504,26 +509,75 @@ int do_fit(RunArgs a, const FitArgs& f, const std::vector<std::string>& kokkos_a
 }
 
 // The scene with the run options applied, through every check `run` makes before it starts.
+// On several ranks, the checks of a run on as many (each node's share of the memory).
 int do_validate(RunArgs a) {
   spoutflow::Scene s = spoutflow::load_scene(a.scene, a.settings);
   apply_overrides(s, a);
-  const double room = spoutflow::check_runnable(s);
+  spoutflow::RunOptions opts;
+  opts.write_outputs = true;
+  opts.restart_from = a.restart;
+  const double room = spoutflow::check_scene_run(s, opts);
   const double gib = double(spoutflow::particle_bytes(s)) / (1024.0 * 1024.0 * 1024.0);
-  std::printf("%s: valid. %lld particles (%s, %.3f GiB), %lld steps of %.3g s, %.1f %% of the injection region is free\n",
-              a.scene.c_str(), (long long)s.count, spoutflow::to_string(s.precision), gib, (long long)s.total_steps(), s.dt,
-              100.0 * room);
+  char line[1024];
+  std::snprintf(line, sizeof line,
+                "%s: valid. %lld particles (%s, %.3f GiB), %lld steps of %.3g s, %.1f %% of the injection region is free",
+                a.scene.c_str(), (long long)s.count, spoutflow::to_string(s.precision), gib, (long long)s.total_steps(), s.dt,
+                100.0 * room);
+  std::cout << line;
+  const spoutflow::Communicator& ranks = spoutflow::Communicator::world();
+  if (ranks.size() > 1) std::cout << "; on " << ranks.size() << " ranks";
+  std::cout << "\n";
   return exit_ok;
+}
+
+// On the ranks after the first, std::cout and std::cerr print nothing while it lives (their messages
+// are the first rank's; a failure's message reaches the first rank through Communicator::agree).
+class QuietRanks {
+ public:
+  explicit QuietRanks(const spoutflow::Communicator& ranks) {
+    if (ranks.root()) return;
+    out_ = std::cout.rdbuf(&null_);
+    err_ = std::cerr.rdbuf(&null_);
+  }
+  ~QuietRanks() {
+    if (out_) std::cout.rdbuf(out_);
+    if (err_) std::cerr.rdbuf(err_);
+  }
+  QuietRanks(const QuietRanks&) = delete;
+  QuietRanks& operator=(const QuietRanks&) = delete;
+
+ private:
+  struct NullBuffer : std::streambuf {
+    int overflow(int c) override { return traits_type::not_eof(c); }
+  } null_;
+  std::streambuf* out_ = nullptr;
+  std::streambuf* err_ = nullptr;
+};
+
+// The exit code and message of what a subcommand threw.
+struct Failure {
+  int code = exit_ok;
+  std::string message;
+};
+
+Failure failure_of(const std::exception& e) {
+  if (dynamic_cast<const CommandLineError*>(&e)) return {exit_input, e.what()};
+  return {spoutflow::exit_code_of(e), e.what()};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before Kokkos and after it: MPI when a launcher started this process (mpirun, srun), else none.
+  spoutflow::MpiSession mpi(&argc, &argv);
+  const spoutflow::Communicator& ranks = spoutflow::Communicator::world();
+  QuietRanks quiet_ranks(ranks);
   CLI::App app{"spoutflow " SPOUTFLOW_VERSION
                ": Euler-Lagrange particles in a spout-fluid bed with a draft tube (Kokkos).\n"
                "Kokkos options (--kokkos-...) and KOKKOS_* / OMP_* variables pass through to Kokkos (run, compare, sweep, fit);\n"
                "a --kokkos-... flag this Kokkos does not know is refused."};
   app.set_version_flag("--version", std::string("spoutflow ") + SPOUTFLOW_VERSION + " (Kokkos " +
-                                        std::to_string(KOKKOS_VERSION) + ")");
+                                        std::to_string(KOKKOS_VERSION) + (spoutflow::Communicator::built_with_mpi() ? ", MPI" : ", no MPI") + ")");
   app.require_subcommand(1);
   app.allow_extras();
 
@@ -662,30 +716,24 @@ int main(int argc, char** argv) {
     }
   }
 
+  int rc = exit_ok;
+  Failure failed;
   try {
-    if (run->parsed()) return do_run(argv[0], ra, kokkos_args);
-    if (cmp->parsed()) return do_compare(ra, models, kokkos_args);
-    if (swp->parsed()) return do_sweep(ra, sweep_sets, one_by_one, kokkos_args);
-    if (fitc->parsed()) return do_fit(ra, fit_args, kokkos_args);
-    if (keys->parsed()) {
-      std::cout << spoutflow::scene_keys_text(markdown);
-      return exit_ok;
-    }
-    return do_validate(ra);
-  } catch (const CommandLineError& e) {
-    std::cerr << "spoutflow: " << e.what() << "\n";
-    return exit_input;
-  } catch (const spoutflow::ResourceError& e) {
-    std::cerr << "spoutflow: " << e.what() << "\n";
-    return exit_memory;
-  } catch (const spoutflow::SceneError& e) {
-    std::cerr << "spoutflow: " << e.what() << "\n";
-    return exit_input;
-  } catch (const spoutflow::IoError& e) {
-    std::cerr << "spoutflow: " << e.what() << "\n";
-    return exit_io;
+    if (ranks.size() > 1 && !run->parsed() && !val->parsed())
+      throw CommandLineError(std::string(argv[1]) + " runs in one process: only `run` (and `validate`) take several ranks (mpirun -np " +
+                             std::to_string(ranks.size()) + " spoutflow run SCENE)");
+    if (run->parsed()) rc = do_run(argv[0], ra, kokkos_args);
+    else if (cmp->parsed()) rc = do_compare(ra, models, kokkos_args);
+    else if (swp->parsed()) rc = do_sweep(ra, sweep_sets, one_by_one, kokkos_args);
+    else if (fitc->parsed()) rc = do_fit(ra, fit_args, kokkos_args);
+    else if (keys->parsed()) std::cout << spoutflow::scene_keys_text(markdown);
+    else rc = do_validate(ra);
   } catch (const std::exception& e) {
-    std::cerr << "spoutflow: " << e.what() << "\n";
-    return exit_io;
+    failed = failure_of(e);
   }
+  // Every rank ends with the same code: the first failing rank's, with its message printed once.
+  const spoutflow::AgreedFailure f = ranks.agree(failed.code, failed.message);
+  if (f.code == exit_ok) return rc;
+  if (ranks.root()) std::cerr << "spoutflow: " << f.message << "\n";
+  return f.code;
 }

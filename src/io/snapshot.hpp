@@ -98,20 +98,21 @@ void keep_lowest_ids(ParticleFrame& f, std::size_t n);
 
 // Copies the particles from wherever they live, in id order (ids are 0..n-1, so particle i goes
 // to row id(i): a frame's rows are the same particles in every frame, however a sort
-// (particle_sort.hpp) reordered the arrays), and adds the zone of each.
+// (particle_sort.hpp) reordered the arrays), and adds the zone of each. A rank's store holds the ids
+// first_id .. first_id + n - 1.
 template <class Real, class Mem>
 ParticleFrame particle_frame(const ParticleStore<Real, Mem>& p, const SpoutBed<double>& bed, std::int64_t step,
-                             double time) {
+                             double time, std::uint64_t first_id = 0) {
   ParticleFrame f;
   f.step = step;
   f.time = time;
   const std::size_t n = p.size();
   const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
-  auto copy = [n, &id](const auto& view, auto& out) {
+  auto copy = [n, first_id, &id](const auto& view, auto& out) {
     const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view);
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i)
-      out[id(i)] = static_cast<typename std::decay_t<decltype(out)>::value_type>(h(i));
+      out[id(i) - first_id] = static_cast<typename std::decay_t<decltype(out)>::value_type>(h(i));
   };
   copy(p.x, f.x);
   copy(p.y, f.y);

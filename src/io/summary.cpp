@@ -247,6 +247,11 @@ std::string summary_json(const RunResult& r) {
   o << "  \"spoutflow_version\": " << quoted(r.version) << ",\n";
   o << "  \"scene\": " << quoted(r.scene) << ",\n";
   o << "  \"backend\": " << quoted(r.backend) << ",\n  \"threads\": " << r.threads << ",\n";
+  // Ranks and the load balance: the split, not the physics (a run's tables are the same on any ranks).
+  o << "  \"ranks\": {\"count\": " << r.ranks << ", \"particles_min\": " << r.rank_particles_min
+    << ", \"particles_max\": " << r.rank_particles_max << ", \"imbalance\": "
+    << num(r.rank_particles_max > 0 ? double(r.rank_particles_max) * r.ranks / double(r.particles) : 1.0)
+    << ", \"bytes_sent_per_step\": " << num(r.rank_bytes_per_step) << "},\n";
   o << "  \"seed\": " << r.seed << ",\n";
   o << "  \"precision\": " << quoted(r.precision) << ",\n  \"integrator\": " << quoted(r.integrator)
     << ",\n  \"drag\": " << quoted(r.drag) << ",\n  \"gas\": " << quoted(r.gas) << ",\n";
@@ -504,6 +509,12 @@ void print_summary(const RunResult& r, std::ostream& os) {
                 r.backend.c_str(), r.threads, r.particle_steps_per_second, r.wall_seconds,
                 (unsigned long long)r.bytes_per_particle, r.rotation ? "   (spin tracked)" : "");
   os << line;
+  if (r.ranks > 1) {
+    std::snprintf(line, sizeof line, "%d ranks: %lld to %lld particles each (imbalance %.3f), %.3g B sent per step\n", r.ranks,
+                  (long long)r.rank_particles_min, (long long)r.rank_particles_max,
+                  double(r.rank_particles_max) * r.ranks / double(r.particles), r.rank_bytes_per_step);
+    os << line;
+  }
   if (r.sort_seconds > 0) {
     std::snprintf(line, sizeof line, "particle sorts by gas cell: %.2f s of the wall time (%.1f %%)\n", r.sort_seconds,
                   100.0 * r.sort_seconds / r.wall_seconds);

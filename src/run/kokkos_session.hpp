@@ -12,13 +12,24 @@ namespace spoutflow {
 
 class KokkosSession {
  public:
-  KokkosSession(int threads, const std::vector<std::string>& passthrough) {
+  // node_rank >= 0 (a rank under MPI) in a GPU build: one GPU per rank of a node, rank k on GPU k,
+  // unless a --kokkos-device... or --kokkos-num-devices flag says otherwise.
+  KokkosSession(int threads, const std::vector<std::string>& passthrough, int node_rank = -1) {
     // Unpinned threads unless the user says otherwise: on shared 2-vCPU machines pinning buys
     // nothing, and Kokkos warns when the variable is unset.
     setenv("OMP_PROC_BIND", "false", /*overwrite=*/0);
     args_.push_back("spoutflow");
     for (const auto& a : passthrough) args_.push_back(a);
     if (threads > 0) args_.push_back(compat::num_threads_flag(threads));
+#if defined(KOKKOS_ENABLE_CUDA)
+    bool device_given = false;
+    for (const auto& a : passthrough)
+      device_given = device_given || a.rfind("--kokkos-device", 0) == 0 || a.rfind("--kokkos-num-devices", 0) == 0 ||
+                     a.rfind("--kokkos-map-device", 0) == 0;
+    if (node_rank >= 0 && !device_given) args_.push_back(compat::device_id_flag(node_rank));
+#else
+    (void)node_rank;
+#endif
     for (auto& a : args_) argv_.push_back(a.data());
     int argc = int(argv_.size());
     Kokkos::initialize(argc, argv_.data());

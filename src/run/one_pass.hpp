@@ -136,6 +136,8 @@ std::vector<RunResult> run_pass(const std::vector<Scene>& scenes, const RunOptio
   PushParams<Real> prm = push_params<Real>(s);
   const Drag drag = drag_law<Drag>(s);
   const std::size_t n = std::size_t(s.count), M = scenes.size();
+  const Communicator one_rank;   // a pass runs in one process (the command line refuses more ranks)
+  const IdBlock all_ids{0, n};
 
   ParticleStore<Real> all(M * n, rotation);
   std::vector<PassMember<Real>> members;
@@ -145,11 +147,11 @@ std::vector<RunResult> run_pass(const std::vector<Scene>& scenes, const RunOptio
   for (std::size_t m = 0; m < M; ++m) {
     if (m > 0) members.emplace_back(scenes[m], member_block(all, m, n));
     joint.lend(m, members[m].st);
-    inject_scene_particles(exec, members[m].p, bed, scenes[m]);
+    inject_scene_particles(exec, members[m].p, bed, scenes[m], all_ids, one_rank);
     init_tracking(exec, members[m].p, zones, members[m].st);
   }
   std::vector<std::string> gas_files;   // the shared field, written once, into the first member's folder
-  if constexpr (has_lattice) start_gas(*lat, s, opts, gas_files);
+  if constexpr (has_lattice) start_gas(*lat, s, opts, gas_files, one_rank);
   const MemberWalls<Walls, Mem> member_walls(walls, n);
   const MemberImpactRecorder<Mem> rec(M, n);
   std::optional<ParticleSorter<Exec>> sorter;   // one member's block at a time
@@ -205,7 +207,7 @@ std::vector<RunResult> run_pass(const std::vector<Scene>& scenes, const RunOptio
     }
     res.pass_members = std::int64_t(M);
     finish_result<Real, Drag, Integrator, Walls>(pm.scene, pm.p, pm.st, pm.series, rotation, bed, lat, clock,
-                                                 std::int64_t(M * n), res);
+                                                 std::int64_t(M * n), res, one_rank);
   }
   return out;
 }

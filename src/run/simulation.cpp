@@ -3,6 +3,8 @@
 // translation unit).
 #include "simulation.hpp"
 
+#include "collective_failure.hpp"
+#include "communicator.hpp"
 #include "scene_setup.hpp"
 #include "summary.hpp"
 
@@ -13,9 +15,59 @@ RunResult run_double(const Scene& s, const RunOptions& o);   // simulation_doubl
 std::vector<RunResult> run_pass_float(const std::vector<Scene>& m, const RunOptions& o);    // one_pass_float.cpp
 std::vector<RunResult> run_pass_double(const std::vector<Scene>& m, const RunOptions& o);   // one_pass_double.cpp
 
+namespace {
+// What a run on several ranks cannot do yet, refused on every rank before anything runs.
+void refuse_on_ranks(const Scene& s, const RunOptions& opts, int ranks) {
+  const std::string on = " on " + std::to_string(ranks) + " ranks: ";
+  if (!opts.restart_from.empty())
+    throw SceneError("--restart" + on + "a checkpoint is continued by one process (run it without mpirun)");
+  if (opts.write_outputs && s.checkpoint == CheckpointWhen::end)
+    throw SceneError(s.source + ": output.checkpoint = \"end\"" + on +
+                     "checkpoints are written by one process only: set output.checkpoint = \"none\" "
+                     "(--set output.checkpoint=none), or run without mpirun");
+  if (opts.write_outputs && s.checkpoint_interval > 0)
+    throw SceneError(s.source + ": output.checkpoint_interval > 0" + on +
+                     "checkpoints are written by one process only: set output.checkpoint_interval = 0, or run without mpirun");
+}
+
+// check_runnable on several ranks: the memory of this node is judged for its ranks' blocks of
+// particles (and their copies of the gas), the rest for the whole scene.
+double check_runnable_on_ranks(const Scene& s, const Communicator& ranks) {
+  validate_scene(s);
+  const double free = check_injection_region(s);
+  Scene share = s;
+  share.count = std::int64_t(IdBlock::of(std::uint64_t(s.count), 0, ranks.size()).count) * ranks.node_size();
+  try {
+    check_memory(share);
+    check_lattice(share);
+  } catch (const ResourceError& e) {
+    throw ResourceError("the " + std::to_string(ranks.node_size()) + " ranks on this node (" + std::to_string(share.count) +
+                        " of the " + std::to_string(s.count) + " particles): " + e.what() + " (or run on more nodes)");
+  }
+  return free;
+}
+}  // namespace
+
+double check_scene_run(const Scene& s, const RunOptions& opts) {
+  const Communicator& ranks = Communicator::world();
+  double free = 0.0;
+  collectively(ranks, [&] {
+    if (ranks.size() > 1) {
+      refuse_on_ranks(s, opts, ranks.size());
+      free = check_runnable_on_ranks(s, ranks);
+    } else {
+      free = check_runnable(s);
+    }
+  });
+  return free;
+}
+
 RunResult run_scene(const Scene& s, const RunOptions& opts) {
-  check_runnable(s);   // what `spoutflow validate` checks: refused before anything runs
-  if (opts.write_outputs) prepare_output_dir(s.output_dir);
+  check_scene_run(s, opts);
+  const Communicator& ranks = Communicator::world();
+  collectively(ranks, [&] {
+    if (opts.write_outputs && ranks.root()) prepare_output_dir(s.output_dir);
+  });
   return s.precision == Precision::float32 ? run_float(s, opts) : run_double(s, opts);
 }
 

@@ -10,6 +10,9 @@
 #include <type_traits>
 
 #include "checkpoint.hpp"
+#include "collective_failure.hpp"
+#include "communicator.hpp"
+#include "frame_gather.hpp"
 #include "lattice_gas.hpp"
 #include "output_folder.hpp"
 #include "particle_sort.hpp"
@@ -18,6 +21,8 @@
 #include "two_way_coupling.hpp"
 #include "impact_statistics.hpp"
 #include "progress.hpp"
+#include "rank_reduction.hpp"
+#include "root_output.hpp"
 #include "run_statistics.hpp"
 #include "statistics_results.hpp"
 #include "scene_setup.hpp"
@@ -179,12 +184,15 @@ struct LoopClock {
 
 // A run's results from its particles and statistics after its last step (res holds what the time
 // loop itself filled in: outputs, restart step). `pass_particles`: the particles the loop pushed
-// (more than the scene's in a one-pass sweep, one_pass.hpp), for the rates.
+// (more than the scene's in a one-pass sweep, one_pass.hpp), for the rates. On several ranks the
+// statistics are summed over them first (each rank's become the whole run's).
 template <class Real, class Drag, class Integrator, class Walls, class Bed, class Lattice>
 void finish_result(const Scene& s, const ParticleStore<Real>& p, const RunStatistics<Mem>& st, const ZoneSeries& series,
                    bool rotation, const Bed& bed, Lattice* lat, const LoopClock& clock, std::int64_t pass_particles,
-                   RunResult& res) {
+                   RunResult& res, const Communicator& ranks) {
   const Exec exec;
+  sum_over_ranks(ranks, st);
+  sum_over_ranks(ranks, series);
   const SampleCadence c(s);
   const std::int64_t nsteps = c.nsteps, warm_steps = c.warm_steps;
   const std::int64_t steps_here = nsteps - clock.first + 1;
@@ -193,6 +201,9 @@ void finish_result(const Scene& s, const ParticleStore<Real>& p, const RunStatis
   res.version = SPOUTFLOW_VERSION;
   res.backend = Exec::name();
   res.threads = compat::concurrency();
+  res.ranks = ranks.size();
+  res.rank_particles_max = std::int64_t(IdBlock::of(std::uint64_t(s.count), 0, ranks.size()).count);
+  res.rank_particles_min = std::int64_t(IdBlock::of(std::uint64_t(s.count), ranks.size() - 1, ranks.size()).count);
   res.seed = s.seed;
   res.precision = to_string(s.precision);
   res.integrator = Integrator::name;
@@ -219,7 +230,7 @@ void finish_result(const Scene& s, const ParticleStore<Real>& p, const RunStatis
   res.bytes_per_particle += RunStatistics<Mem>::bytes_per_particle(st.layout.tracking);
   const double measured = double(nsteps - warm_steps) * s.dt;
   res.measured_time = measured;
-  collect_statistics(st, s.diameter, s.density, measured, nsteps, res);
+  collect_statistics(st, s.diameter, s.density, measured, nsteps, res, ranks);
   res.steady = analyse_series(series, nsteps, s.dt, warm_steps, s.statistics.precision, st.layout.tracking);
 
   collect_zone_results(st, res);
@@ -237,7 +248,7 @@ void finish_result(const Scene& s, const ParticleStore<Real>& p, const RunStatis
   res.truncated_steps = st.push_tally(tally::truncated);
   res.resting_contacts = st.push_tally(tally::resting);
   res.active = s.count - res.errors;
-  res.wall_violations = count_wall_violations(exec, p, bed);
+  res.wall_violations = ranks.sum(count_wall_violations(exec, p, bed));
   if constexpr (!std::is_same_v<Lattice, NoLattice>) {
     res.gas_report = lat->report;
     res.gas_report.zone_uz = lat->zone_uz();
@@ -246,28 +257,36 @@ void finish_result(const Scene& s, const ParticleStore<Real>& p, const RunStatis
   }
 }
 
-// Injects a scene's particles (ids 0..n-1, injection.hpp), or refuses a region with no room.
+// Injects a scene's particles (ids 0..n-1, injection.hpp; this rank's block of them), or refuses a
+// region with no room (on every rank: the count is summed over them).
 template <class Real, class Bed>
-void inject_scene_particles(const Exec& exec, const ParticleStore<Real>& p, const Bed& bed, const Scene& s) {
-  const std::int64_t unplaced = inject_particles(exec, p, bed, injection_region(s), s.seed);
+void inject_scene_particles(const Exec& exec, const ParticleStore<Real>& p, const Bed& bed, const Scene& s,
+                            const IdBlock& block, const Communicator& ranks) {
+  const std::int64_t unplaced = ranks.sum(inject_particles(exec, p, bed, injection_region(s), s.seed, block.first));
   if (unplaced > 0) {
     throw SceneError(s.source + ": injection.region = \"" + to_string(s.region) + "\": " + std::to_string(unplaced) + " of " +
-                     std::to_string(p.size()) + " particles found no free spot in " + std::to_string(injection_attempts) +
+                     std::to_string(s.count) + " particles found no free spot in " + std::to_string(injection_attempts) +
                      " tries; the region is almost all wall: enlarge it");
   }
 }
 
-// The gas a run starts in: read from lattice.field_file or spun up; with outputs, written as
-// gas_field.h5 (reusable as lattice.field_file) and added to `written`.
+// The gas a run starts in: read from lattice.field_file or spun up (on every rank: the same field);
+// with outputs, written by the first rank as gas_field.h5 (reusable as lattice.field_file) and
+// added to `written`.
 template <class Lattice>
-void start_gas(Lattice& lat, const Scene& s, const RunOptions& opts, std::vector<std::string>& written) {
-  if (!s.lattice.field_file.empty()) load_field(lat, s);
-  else spin_up(lat, s, opts.quiet);
+void start_gas(Lattice& lat, const Scene& s, const RunOptions& opts, std::vector<std::string>& written,
+               const Communicator& ranks) {
+  collectively(ranks, [&] {   // a field file one rank cannot read fails every rank
+    if (!s.lattice.field_file.empty()) load_field(lat, s);
+    else spin_up(lat, s, opts.quiet);
+  });
   if (!opts.write_outputs) return;
-  const GasFrame f = lat.frame(0, 0.0);
-  write_gas_frame(s.output_dir + "/gas_field.h5", f);
-  write_file_atomic(s.output_dir + "/gas_field.xdmf", gas_xdmf({{0, 0.0, f.ux.size(), "gas_field.h5"}}, f));
-  written.insert(written.end(), {"gas_field.h5", "gas_field.xdmf"});
+  root_output(ranks, [&] {
+    const GasFrame f = lat.frame(0, 0.0);
+    write_gas_frame(s.output_dir + "/gas_field.h5", f);
+    write_file_atomic(s.output_dir + "/gas_field.xdmf", gas_xdmf({{0, 0.0, f.ux.size(), "gas_field.h5"}}, f));
+    written.insert(written.end(), {"gas_field.h5", "gas_field.xdmf"});
+  });
 }
 
 // Sorting by the gas lattice's cells (or, with an analytic gas, a grid of the same spacing).
@@ -298,8 +317,11 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   const SpoutGas<Real> analytic_gas(gas_params(s));
   PushParams<Real> prm = push_params<Real>(s);
   const Drag drag = drag_law<Drag>(s);
+  // On several ranks each holds a block of the particle ids; the gas is the same on every rank.
+  const Communicator& ranks = Communicator::world();
+  const IdBlock block = IdBlock::of(std::uint64_t(s.count), ranks.rank(), ranks.size());
 
-  ParticleStore<Real> p(std::size_t(s.count), rotation);
+  ParticleStore<Real> p(std::size_t(block.count), rotation);
   // Every accumulator of the run, in one struct (kernels/run_statistics.hpp; a checkpoint saves it whole).
   const RunStatistics<Mem> st(statistics_layout(s), p.size(), tally::size);
   const ZoneSeries series = zone_series_of(s);   // the time series from step 1 (zone_series.hpp)
@@ -317,9 +339,9 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
                        " (t = " + std::to_string(double(done) * s.dt) + " s) and the run ends at step " +
                        std::to_string(nsteps) + ": give a longer --time or --steps to continue it");
   } else {
-    inject_scene_particles(exec, p, bed, s);
+    inject_scene_particles(exec, p, bed, s, block, ranks);
     init_tracking(exec, p, zones, st);
-    if constexpr (has_lattice) start_gas(*lat, s, opts, written);
+    if constexpr (has_lattice) start_gas(*lat, s, opts, written, ranks);
   }
 
   const SampleCadence cadence_of_samples(s);
@@ -333,8 +355,8 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   // snapshots on or off); one into another folder starts a series of its own.
   const std::int64_t kept_step =
       opts.write_outputs && done > 0 && holds_checkpoint(s.output_dir, opts.restart_from) ? done : 0;
-  std::optional<SnapshotSeries> snapshots;
-  if (snap_every > 0 || (kept_step > 0 && SnapshotSeries::found_in(s.output_dir)))
+  std::optional<SnapshotSeries> snapshots;   // the first rank's: it writes the frames the others send it
+  if (ranks.root() && (snap_every > 0 || (kept_step > 0 && SnapshotSeries::found_in(s.output_dir))))
     snapshots.emplace(s.output_dir, kept_step);
   const std::string checkpoint_path = s.output_dir + "/checkpoint.h5";
   double total_seconds = earlier_seconds;
@@ -356,6 +378,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   Kokkos::fence();
   Kokkos::Timer timer;
   double stats_seconds = 0.0, sort_seconds = 0.0, measure_start = 0.0;
+  const std::int64_t sent_before = ranks.bytes_sent();
   for (std::int64_t step = first; step <= nsteps; ++step) {
     prm.step = std::uint64_t(step);
     const bool measuring = step > warm_steps;
@@ -375,6 +398,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
     if constexpr (has_lattice) {
       if (lat->deposit) {   // two-way: the particles' drag goes into the lattice for this step
         deposit_drag(exec, p, lat->gas, drag, prm, *lat->deposit);
+        sum_over_ranks(ranks, lat->deposit->acc);   // every rank's particles drive the one gas
         finish_force_deposit(exec, *lat->deposit, lat->solver->force);
       }
       t = push_particles(exec, p, bed, lat->gas, drag, Integrator{}, walls, prm, st.impacts.measuring(measuring),
@@ -392,13 +416,16 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
     sample_step(exec, p, zones, st, series, cadence_of_samples, step);
     stats_seconds += timer.seconds() - t0;
     if (snap_every > 0 && (step % snap_every == 0 || step == nsteps)) {
-      ParticleFrame f = particle_frame(p, bed_host, step, double(step) * s.dt);
+      ParticleFrame f = particle_frame(p, bed_host, step, double(step) * s.dt, block.first);
       if (s.snapshot_particles > 0) keep_lowest_ids(f, std::size_t(s.snapshot_particles));
-      snapshots->add(f);
+      gather_to_root(ranks, f);   // the blocks in rank order: the rows stay in id order
       res.snapshots += 1;
-      if constexpr (has_lattice) {   // a gas that changes is snapshotted with the particles (gas.xdmf)
-        if (s.lattice.coupling != Coupling::frozen) snapshots->add(lat->frame(step, double(step) * s.dt));
-      }
+      root_output(ranks, [&] {
+        snapshots->add(f);
+        if constexpr (has_lattice) {   // a gas that changes is snapshotted with the particles (gas.xdmf)
+          if (s.lattice.coupling != Coupling::frozen) snapshots->add(lat->frame(step, double(step) * s.dt));
+        }
+      });
     }
     if (ckpt_every > 0 && step % ckpt_every == 0 && step < nsteps) {
       total_seconds = earlier_seconds + timer.seconds();
@@ -409,6 +436,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   Kokkos::fence();
   res.wall_seconds = timer.seconds();
   total_seconds = earlier_seconds + res.wall_seconds;
+  res.rank_bytes_per_step = double(ranks.sum(ranks.bytes_sent() - sent_before)) / double(std::max<std::int64_t>(1, nsteps - done));
   if (opts.write_outputs && (s.checkpoint == CheckpointWhen::end || ckpt_every > 0)) {
     write_checkpoint(nsteps);
     res.checkpoint = checkpoint_path;
@@ -423,7 +451,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   clock.stats_seconds = stats_seconds;
   clock.sort_seconds = sort_seconds;
   clock.first = first;
-  finish_result<Real, Drag, Integrator, Walls>(s, p, st, series, rotation, bed, lat, clock, s.count, res);
+  finish_result<Real, Drag, Integrator, Walls>(s, p, st, series, rotation, bed, lat, clock, s.count, res, ranks);
   return res;
 }
 

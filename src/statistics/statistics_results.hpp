@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "communicator.hpp"
+#include "rank_reduction.hpp"
 #include "run_statistics.hpp"
 #include "simulation.hpp"
 #include "zone_statistics.hpp"
@@ -80,9 +82,10 @@ inline void cycle_survival(const std::vector<std::int64_t>& d, const std::vector
 // the open cycles, the particles that never entered, the passes per particle, Little's law
 // (every particle is in exactly one cycle at every instant once all circulate, so the
 // particle-seconds in cycles per second are N: mean cycle = N / entry rate, Little 1961) and
-// the life-table survival of the cycle time.
+// the life-table survival of the cycle time. The counts are summed over `ranks` (each holds its
+// own particles' tracking arrays).
 template <class Mem>
-void collect_open_cycles(const RunStatistics<Mem>& st, std::int64_t end_step, CirculationResult& c) {
+void collect_open_cycles(const RunStatistics<Mem>& st, std::int64_t end_step, CirculationResult& c, const Communicator& ranks) {
   using namespace stats_results_detail;
   const StatisticsLayout& L = st.layout;
   const auto le = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.last_entry);
@@ -104,6 +107,13 @@ void collect_open_cycles(const RunStatistics<Mem>& st, std::int64_t end_step, Ci
     if (c.passes_per_particle.size() <= k) c.passes_per_particle.resize(k + 1, 0);
     ++c.passes_per_particle[k];
   }
+  std::int64_t counts[3] = {c.tracked_particles, c.never_entered, s.open_cycles};
+  ranks.sum(counts, 3);
+  c.tracked_particles = counts[0];
+  c.never_entered = counts[1];
+  s.open_cycles = counts[2];
+  sum_over_ranks(ranks, s.censored_hist);
+  sum_over_ranks(ranks, c.passes_per_particle);
   s.truncated_hist = to_vector(st.trunc_hist);
   for (auto v : s.truncated_hist) s.truncated += v;
   const double rate = c.entries_per_s;
@@ -159,10 +169,12 @@ void collect_zone_results(const RunStatistics<Mem>& st, RunResult& res) {
 }
 
 // Fills res.circulation and res.profiles; `measured`: s of simulated time after the warm-up,
-// which ends at step end_step; diameter and density of the particles give their mass.
+// which ends at step end_step; diameter and density of the particles give their mass. `ranks`: the
+// ranks whose particles' tracking arrays are summed (the accumulators are summed before:
+// rank_reduction.hpp).
 template <class Mem>
 void collect_statistics(const RunStatistics<Mem>& st, double diameter, double density, double measured, std::int64_t end_step,
-                        RunResult& res) {
+                        RunResult& res, const Communicator& ranks = Communicator::world()) {
   using namespace stats_results_detail;
   const StatisticsLayout& L = st.layout;
   CirculationResult& c = res.circulation;
@@ -185,7 +197,7 @@ void collect_statistics(const RunStatistics<Mem>& st, double diameter, double de
   c.cycle = time_distribution(e(ev::cycles), e(ev::cycle_steps), to_vector(st.cycle_hist), L.cycle_max / L.cycle_bins, L.dt);
   c.residence = time_distribution(e(ev::passes), e(ev::pass_steps), to_vector(st.residence_hist),
                                   L.residence_max / L.residence_bins, L.dt);
-  if (L.tracking) collect_open_cycles(st, end_step, c);
+  if (L.tracking) collect_open_cycles(st, end_step, c, ranks);
 
   ProfileResult& pr = res.profiles;
   pr.sampled = L.profiles;

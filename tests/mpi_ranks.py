@@ -1,0 +1,145 @@
+#!/usr/bin/python3
+"""Runs on several MPI ranks against the same run in one process (tests/CMakeLists.txt, mpi.*).
+
+  mpi_ranks.py identity CLI MPIEXEC WORK SCENE [RUN ARGS...]
+      The run in one process (2 OpenMP threads), then under `mpiexec -n 2` and `-n 3` (one thread
+      per rank): every CSV table byte for byte, summary.json value for value (but the keys that
+      are the machine's: wall-clock times, rates, threads, ranks) and every snapshot's datasets
+      must be identical.
+  mpi_ranks.py failure CLI MPIEXEC WORK SCENE
+      Failures under `mpiexec -n 2`: a bad scene value (every rank fails alike) and an output folder
+      only the first rank touches that cannot be made (a failure on one rank). Each must end every
+      rank, within a timeout, with the one-process exit code and its message printed once.
+"""
+import json
+import os
+import subprocess
+import sys
+
+TIMEOUT = 600
+# summary.json keys that describe the machine and the split, not the run
+MACHINE_KEYS = {"threads", "ranks", "wall_clock_s", "statistics_wall_clock_s", "sort_wall_clock_s",
+                "particle_steps_per_s", "spinup_wall_s", "spinup_mlups"}
+
+
+def mpiexec(mpi, ranks):
+    cmd = [mpi, "-n", str(ranks), "--oversubscribe"]
+    if os.geteuid() == 0:
+        cmd.append("--allow-run-as-root")
+    return cmd
+
+
+def run(cmd, threads):
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false")
+    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=TIMEOUT)
+
+
+def differences(a, b, path=""):
+    """Paths where two parsed JSON values differ, the machine's keys left out."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = []
+        for k in sorted(set(a) | set(b)):
+            if k in MACHINE_KEYS:
+                continue
+            if k not in a or k not in b:
+                out.append(f"{path}/{k}: only in one")
+            else:
+                out += differences(a[k], b[k], f"{path}/{k}")
+        return out
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return [f"{path}: {len(a)} against {len(b)} entries"]
+        return [d for i, (x, y) in enumerate(zip(a, b)) for d in differences(x, y, f"{path}[{i}]")]
+    return [] if a == b else [f"{path}: {a!r} against {b!r}"]
+
+
+def snapshot_differences(d1, d2):
+    import h5py
+    import numpy as np
+    out = []
+    snaps = os.path.join(d1, "snapshots")
+    for name in sorted(os.listdir(snaps)) if os.path.isdir(snaps) else []:
+        other = os.path.join(d2, "snapshots", name)
+        if not os.path.exists(other):
+            out.append(f"snapshots/{name}: missing")
+            continue
+        with h5py.File(os.path.join(snaps, name), "r") as f, h5py.File(other, "r") as g:
+            names = []
+            f.visit(lambda n: names.append(n) if isinstance(f[n], h5py.Dataset) else None)
+            for n in names:
+                if n not in g or not np.array_equal(f[n][()], g[n][()]):
+                    out.append(f"snapshots/{name}:{n} differs")
+    return out
+
+
+def identity(cli, mpi, work, scene, args):
+    base = ["run", scene, "-q", "--set", "output.checkpoint=none"] + args
+    dirs = {}
+    for ranks in (1, 2, 3):
+        d = os.path.join(work, f"ranks{ranks}")
+        cmd = [cli] + base + ["--out", d]
+        r = run(cmd if ranks == 1 else mpiexec(mpi, ranks) + cmd, 2 if ranks == 1 else 1)
+        if r.returncode != 0:
+            sys.exit(f"FAIL: {ranks} rank(s) exited {r.returncode}:\n{r.stdout}\n{r.stderr}")
+        with open(os.path.join(d, "summary.json")) as f:
+            count = json.load(f)["ranks"]["count"]
+        if count != ranks:
+            sys.exit(f"FAIL: the run under mpiexec -n {ranks} reports {count} ranks (built without MPI?)")
+        dirs[ranks] = d
+    ref = dirs[1]
+    tables = sorted(n for n in os.listdir(ref) if n.endswith(".csv"))
+    bad = []
+    for ranks in (2, 3):
+        d = dirs[ranks]
+        for t in tables:
+            with open(os.path.join(ref, t), "rb") as f, open(os.path.join(d, t), "rb") as g:
+                if f.read() != g.read():
+                    bad.append(f"{ranks} ranks: {t} differs")
+        with open(os.path.join(ref, "summary.json")) as f, open(os.path.join(d, "summary.json")) as g:
+            bad += [f"{ranks} ranks: summary.json{p}" for p in differences(json.load(f), json.load(g))]
+        bad += [f"{ranks} ranks: {s}" for s in snapshot_differences(ref, d)]
+    if bad:
+        sys.exit("FAIL:\n  " + "\n  ".join(bad[:40]))
+    print(f"identical on 1, 2 and 3 ranks: {len(tables)} tables, summary.json, "
+          f"{len(os.listdir(os.path.join(ref, 'snapshots'))) if os.path.isdir(os.path.join(ref, 'snapshots')) else 0} snapshots")
+
+
+def failure(cli, mpi, work, scene):
+    os.makedirs(work, exist_ok=True)
+    blocker = os.path.join(work, "a-file")
+    with open(blocker, "w") as f:
+        f.write("not a folder\n")
+    cases = [
+        ("bad value", ["--set", "walls.vessel.e_n=1.5"], 2, "walls.vessel.e_n"),
+        ("output folder on the first rank", ["--out", os.path.join(blocker, "out")], 4, "a-file"),
+    ]
+    bad = []
+    for name, extra, code, needle in cases:
+        cmd = [cli, "run", scene, "-n", "50", "--steps", "5", "--warmup", "0.001", "-q", "--set", "output.checkpoint=none"]
+        one = run(cmd + extra, 1)
+        try:
+            many = run(mpiexec(mpi, 2) + cmd + extra, 1)
+        except subprocess.TimeoutExpired:
+            bad.append(f"{name}: mpiexec -n 2 hung ({TIMEOUT} s)")
+            continue
+        lines = [l for l in many.stderr.splitlines() if l.startswith("spoutflow:")]
+        if one.returncode != code:
+            bad.append(f"{name}: one process exited {one.returncode}, expected {code}: {one.stderr.strip()}")
+        if many.returncode != code:
+            bad.append(f"{name}: mpiexec -n 2 exited {many.returncode}, expected {code}: {many.stderr.strip()}")
+        if len(lines) != 1 or needle not in lines[0]:
+            bad.append(f"{name}: expected one message naming {needle!r}, got {lines}")
+        else:
+            print(f"{name}: exit {many.returncode} on 2 ranks, one message: {lines[0]}")
+    if bad:
+        sys.exit("FAIL:\n  " + "\n  ".join(bad))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 6 or sys.argv[1] not in ("identity", "failure"):
+        sys.exit(__doc__)
+    mode, cli, mpi, work, scene = sys.argv[1:6]
+    if mode == "identity":
+        identity(cli, mpi, work, scene, sys.argv[6:])
+    else:
+        failure(cli, mpi, work, scene)
