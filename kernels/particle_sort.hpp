@@ -52,8 +52,9 @@ class ParticleSorter {
   // bin holds about (the cell's occupancy / the mean occupancy) keys whatever n is, ~10 in the
   // resting bed; BinSort's within-bin exchange sort is quadratic in that. Keys below 2^53 bin
   // exactly in BinOp1D's double arithmetic (the scene check keeps cells x n below 9e15).
-  ParticleSorter(std::size_t n, const SortGrid& g)
-      : n_(n), grid_(g), key_("spoutflow::sort::key", n),
+  // first_id: the store holds the ids first_id .. first_id + n - 1 (a rank's block).
+  ParticleSorter(std::size_t n, const SortGrid& g, std::uint64_t first_id = 0)
+      : n_(n), first_(first_id), grid_(g), key_("spoutflow::sort::key", n),
         scratch_(Kokkos::view_alloc(Kokkos::WithoutInitializing, "spoutflow::sort::scratch"), n),
         sorter_(key_, 0, int(n), Op(int(std::max<std::size_t>(n, 1)), std::uint64_t(0), g.cells() * std::uint64_t(n)),
                 /*sort_within_bins*/ true) {}
@@ -101,7 +102,7 @@ class ParticleSorter {
     const SortGrid g = grid_;
     const auto x = p.x, y = p.y, z = p.z;
     const auto id = p.id;
-    const std::uint64_t nn = n_;
+    const std::uint64_t nn = n_, first = first_;
     Kokkos::parallel_for(
         "spoutflow::sort::key", Kokkos::RangePolicy<Exec>(0, n_), KOKKOS_LAMBDA(const std::size_t i) {
           const int ci = sort_detail::cell_coord((double(x(i)) - g.x0) * g.inv_h, g.nx);
@@ -109,12 +110,13 @@ class ParticleSorter {
           const int ck = sort_detail::cell_coord((double(z(i)) - g.z0) * g.inv_h, g.nz);
           const std::uint64_t cell =
               std::uint64_t(ci) + std::uint64_t(g.nx) * (std::uint64_t(cj) + std::uint64_t(g.ny) * std::uint64_t(ck));
-          key(i) = cell * nn + id(i);
+          key(i) = cell * nn + (id(i) - first);
         });
   }
 
  private:
   std::size_t n_;
+  std::uint64_t first_ = 0;
   SortGrid grid_;
   KeyView key_;
   Kokkos::View<std::uint64_t*, Mem> scratch_;

@@ -167,10 +167,17 @@ if(Python3_FOUND)
     add_test(NAME mpi.identity_two_way COMMAND ${_mpi_ranks} identity ${_cli} ${MPIEXEC_EXECUTABLE}
              ${CMAKE_CURRENT_BINARY_DIR}/mpi-two-way ${_transient} -n 400 --time 0.05 --warmup 0.02
              --set lattice.coupling=two-way)
+    # a checkpoint written on R ranks continued on R' (2 -> 3, 3 -> 1, 1 -> 2) gives the whole run's tables
+    add_test(NAME mpi.restart_analytic COMMAND ${_mpi_ranks} restart ${_cli} ${MPIEXEC_EXECUTABLE}
+             ${CMAKE_CURRENT_BINARY_DIR}/mpi-restart-analytic ${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml
+             -n 301 --time 0.4 --half 0.2 --warmup 0.1)
+    add_test(NAME mpi.restart_two_way COMMAND ${_mpi_ranks} restart ${_cli} ${MPIEXEC_EXECUTABLE}
+             ${CMAKE_CURRENT_BINARY_DIR}/mpi-restart-two-way ${_transient} -n 400 --time 0.05 --half 0.03 --warmup 0.02
+             --set lattice.coupling=two-way)
     add_test(NAME mpi.failure COMMAND ${_mpi_ranks} failure ${_cli} ${MPIEXEC_EXECUTABLE}
              ${CMAKE_CURRENT_BINARY_DIR}/mpi-failure ${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml)
     set_tests_properties(mpi.identity_analytic mpi.identity_frozen_lattice mpi.identity_transient mpi.identity_two_way
-                         mpi.failure PROPERTIES PROCESSORS 2 TIMEOUT 900)
+                         mpi.restart_analytic mpi.restart_two_way mpi.failure PROPERTIES PROCESSORS 2 TIMEOUT 900)
   else()
     message(WARNING "spoutflow: built without MPI (or no mpiexec): the mpi.* tests are not registered")
   endif()

@@ -6,6 +6,10 @@
       per rank): every CSV table byte for byte, summary.json value for value (but the keys that
       are the machine's: wall-clock times, rates, threads, ranks) and every snapshot's datasets
       must be identical.
+  mpi_ranks.py restart CLI MPIEXEC WORK SCENE --time T --half H [RUN ARGS...]
+      The run to T in one process, then split at H: the first part on R ranks (its checkpoint at
+      the end), the rest restarted from it on R' ranks, for (R, R') = (2, 3), (3, 1), (1, 2): the
+      tables and summary.json must be the whole run's (but the machine's keys and restart_step).
   mpi_ranks.py failure CLI MPIEXEC WORK SCENE
       Failures under `mpiexec -n 2`: a bad scene value (every rank fails alike) and an output folder
       only the first rank touches that cannot be made (a failure on one rank). Each must end every
@@ -73,7 +77,7 @@ def snapshot_differences(d1, d2):
 
 
 def identity(cli, mpi, work, scene, args):
-    base = ["run", scene, "-q", "--set", "output.checkpoint=none"] + args
+    base = ["run", scene, "-q"] + args   # with the checkpoint at the end: its gather runs too
     dirs = {}
     for ranks in (1, 2, 3):
         d = os.path.join(work, f"ranks{ranks}")
@@ -104,6 +108,48 @@ def identity(cli, mpi, work, scene, args):
           f"{len(os.listdir(os.path.join(ref, 'snapshots'))) if os.path.isdir(os.path.join(ref, 'snapshots')) else 0} snapshots")
 
 
+def launched(cli, mpi, ranks, args):
+    cmd = [cli] + args
+    return run(cmd if ranks == 1 else mpiexec(mpi, ranks) + cmd, 2 if ranks == 1 else 1)
+
+
+def table_differences(ref, d, what):
+    bad = []
+    for t in sorted(n for n in os.listdir(ref) if n.endswith(".csv")):
+        with open(os.path.join(ref, t), "rb") as f, open(os.path.join(d, t), "rb") as g:
+            if f.read() != g.read():
+                bad.append(f"{what}: {t} differs")
+    with open(os.path.join(ref, "summary.json")) as f, open(os.path.join(d, "summary.json")) as g:
+        a, b = json.load(f), json.load(g)
+    a.pop("restart_step", None)
+    b.pop("restart_step", None)
+    return bad + [f"{what}: summary.json{p}" for p in differences(a, b)]
+
+
+def restart(cli, mpi, work, scene, args):
+    t_end = args[args.index("--time") + 1]
+    half = args[args.index("--half") + 1]
+    rest = [a for i, a in enumerate(args) if a not in ("--time", "--half") and (i == 0 or args[i - 1] not in ("--time", "--half"))]
+    base = ["run", scene, "-q", "--snapshots", "0"] + rest
+    whole = os.path.join(work, "whole")
+    r = launched(cli, mpi, 1, base + ["--time", t_end, "--out", whole])
+    if r.returncode != 0:
+        sys.exit(f"FAIL: the whole run exited {r.returncode}:\n{r.stderr}")
+    bad = []
+    for first, second in ((2, 3), (3, 1), (1, 2)):
+        d = os.path.join(work, f"split{first}to{second}")
+        r = launched(cli, mpi, first, base + ["--time", half, "--out", d])
+        if r.returncode == 0:
+            r = launched(cli, mpi, second, base + ["--time", t_end, "--out", d, "--restart", os.path.join(d, "checkpoint.h5")])
+        if r.returncode != 0:
+            bad.append(f"{first} -> {second} ranks: exited {r.returncode}: {r.stderr.strip()[-400:]}")
+            continue
+        bad += table_differences(whole, d, f"{first} -> {second} ranks")
+        print(f"checkpoint of {first} rank(s) continued on {second}: the whole run's tables")
+    if bad:
+        sys.exit("FAIL:\n  " + "\n  ".join(bad[:40]))
+
+
 def failure(cli, mpi, work, scene):
     os.makedirs(work, exist_ok=True)
     blocker = os.path.join(work, "a-file")
@@ -115,7 +161,7 @@ def failure(cli, mpi, work, scene):
     ]
     bad = []
     for name, extra, code, needle in cases:
-        cmd = [cli, "run", scene, "-n", "50", "--steps", "5", "--warmup", "0.001", "-q", "--set", "output.checkpoint=none"]
+        cmd = [cli, "run", scene, "-n", "50", "--steps", "5", "--warmup", "0.001", "-q"]
         one = run(cmd + extra, 1)
         try:
             many = run(mpiexec(mpi, 2) + cmd + extra, 1)
@@ -136,10 +182,12 @@ def failure(cli, mpi, work, scene):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 6 or sys.argv[1] not in ("identity", "failure"):
+    if len(sys.argv) < 6 or sys.argv[1] not in ("identity", "restart", "failure"):
         sys.exit(__doc__)
     mode, cli, mpi, work, scene = sys.argv[1:6]
     if mode == "identity":
         identity(cli, mpi, work, scene, sys.argv[6:])
+    elif mode == "restart":
+        restart(cli, mpi, work, scene, sys.argv[6:])
     else:
         failure(cli, mpi, work, scene)

@@ -11,7 +11,7 @@ Which commands, and how:
   same arguments runs instead, which makes every check `run` makes before it starts. Each such
   substitution is printed. A line `mpirun -np N build/release/bin/spoutflow ...` (or mpiexec -n N)
   runs so on N ranks, one OpenMP thread each (with --oversubscribe, and --allow-run-as-root as
-  root); where this build has no MPI it fails.
+  root); where this build has no MPI it is not run, and the test says so.
 - Blocks whose first line starts with `$ `: an example session. Each `$ ` line runs exactly as
   written; the lines after it, up to the next `$ ` line, are what it prints: each must appear
   in its stdout in that order, one after the other, except that a line `...` stands for any
@@ -95,6 +95,12 @@ def small(argv):
     return argv + added + ["--quiet"], " ".join(added)
 
 
+def built_with_mpi():
+    """Whether the spoutflow built here takes ranks and an mpiexec is on PATH."""
+    r = subprocess.run([CLI, "--version"], capture_output=True, text=True)
+    return ", MPI)" in r.stdout and shutil.which("mpiexec") is not None
+
+
 def run(argv):
     env = dict(os.environ, OMP_NUM_THREADS="1") if argv[0] == "mpiexec" else None
     r = subprocess.run(argv, capture_output=True, text=True, timeout=300, env=env)
@@ -131,6 +137,9 @@ def check_sh(lines):
     for line in lines:
         for argv in sh_commands(line):
             prefix, command = mpi_prefix(argv)
+            if prefix and not built_with_mpi():
+                print("$ " + shlex.join(argv) + "    [not run: this build has no MPI (spoutflow --version)]")
+                continue
             cmd, note = small(command)
             cmd = prefix + cmd
             print("$ " + shlex.join(argv) + (f"    [{note}]" if note else ""))

@@ -513,10 +513,7 @@ int do_fit(RunArgs a, const FitArgs& f, const std::vector<std::string>& kokkos_a
 int do_validate(RunArgs a) {
   spoutflow::Scene s = spoutflow::load_scene(a.scene, a.settings);
   apply_overrides(s, a);
-  spoutflow::RunOptions opts;
-  opts.write_outputs = true;
-  opts.restart_from = a.restart;
-  const double room = spoutflow::check_scene_run(s, opts);
+  const double room = spoutflow::check_scene_run(s);
   const double gib = double(spoutflow::particle_bytes(s)) / (1024.0 * 1024.0 * 1024.0);
   char line[1024];
   std::snprintf(line, sizeof line,
@@ -554,15 +551,17 @@ class QuietRanks {
   std::streambuf* err_ = nullptr;
 };
 
-// The exit code and message of what a subcommand threw.
+// The exit code and message of what a subcommand threw; `agreed`: already agreed on by every rank
+// (a RankFailure of spoutflow::collectively).
 struct Failure {
   int code = exit_ok;
   std::string message;
+  bool agreed = false;
 };
 
 Failure failure_of(const std::exception& e) {
-  if (dynamic_cast<const CommandLineError*>(&e)) return {exit_input, e.what()};
-  return {spoutflow::exit_code_of(e), e.what()};
+  if (dynamic_cast<const CommandLineError*>(&e)) return {exit_input, e.what(), false};
+  return {spoutflow::exit_code_of(e), e.what(), dynamic_cast<const spoutflow::RankFailure*>(&e) != nullptr};
 }
 
 }  // namespace
@@ -731,7 +730,13 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     failed = failure_of(e);
   }
-  // Every rank ends with the same code: the first failing rank's, with its message printed once.
+  // Every rank ends with the same code: the first failing rank's, with its message printed once. A
+  // failure met outside collectively() is agreed here: this agree pairs with the one of the
+  // collectively() the other ranks reach next (both are Communicator::agree).
+  if (failed.agreed) {
+    if (ranks.root()) std::cerr << "spoutflow: " << failed.message << "\n";
+    return failed.code;
+  }
   const spoutflow::AgreedFailure f = ranks.agree(failed.code, failed.message);
   if (f.code == exit_ok) return rc;
   if (ranks.root()) std::cerr << "spoutflow: " << f.message << "\n";

@@ -251,7 +251,8 @@ std::string summary_json(const RunResult& r) {
   o << "  \"ranks\": {\"count\": " << r.ranks << ", \"particles_min\": " << r.rank_particles_min
     << ", \"particles_max\": " << r.rank_particles_max << ", \"imbalance\": "
     << num(r.rank_particles_max > 0 ? double(r.rank_particles_max) * r.ranks / double(r.particles) : 1.0)
-    << ", \"bytes_sent_per_step\": " << num(r.rank_bytes_per_step) << "},\n";
+    << ", \"bytes_sent_per_step\": " << num(r.rank_bytes_per_step)
+    << ", \"collectives_per_step\": " << num(r.rank_collectives_per_step) << "},\n";
   o << "  \"seed\": " << r.seed << ",\n";
   o << "  \"precision\": " << quoted(r.precision) << ",\n  \"integrator\": " << quoted(r.integrator)
     << ",\n  \"drag\": " << quoted(r.drag) << ",\n  \"gas\": " << quoted(r.gas) << ",\n";

@@ -1,6 +1,7 @@
 // communicator.cpp: the MPI calls of communicator.hpp (C API of Open MPI, or none without MPI).
 #include "communicator.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -46,6 +47,7 @@ void Communicator::sum(std::int64_t* v, std::size_t n) const {
 #ifdef SPOUTFLOW_HAVE_MPI
   if (!mpi_ || size_ == 1 || n == 0) return;
   MPI_Allreduce(MPI_IN_PLACE, v, mpi_count(n, "a sum"), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  ++collectives_;
   bytes_sent_ += std::int64_t(n * sizeof(std::int64_t));
 #else
   (void)v;
@@ -57,6 +59,7 @@ std::int64_t Communicator::max(std::int64_t v) const {
 #ifdef SPOUTFLOW_HAVE_MPI
   if (!mpi_ || size_ == 1) return v;
   MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT64_T, MPI_MAX, MPI_COMM_WORLD);
+  ++collectives_;
   bytes_sent_ += std::int64_t(sizeof v);
 #endif
   return v;
@@ -67,6 +70,7 @@ std::vector<std::int64_t> Communicator::all_gather(const std::int64_t* v, std::s
 #ifdef SPOUTFLOW_HAVE_MPI
   if (mpi_ && size_ > 1) {
     MPI_Allgather(v, mpi_count(n, "a gather"), MPI_INT64_T, out.data(), int(n), MPI_INT64_T, MPI_COMM_WORLD);
+    ++collectives_;
     bytes_sent_ += std::int64_t(n * sizeof(std::int64_t));
     return out;
   }
@@ -79,20 +83,25 @@ std::vector<unsigned char> Communicator::gather_bytes(const void* data, std::siz
   std::vector<unsigned char> out;
 #ifdef SPOUTFLOW_HAVE_MPI
   if (mpi_ && size_ > 1) {
-    int mine = mpi_count(bytes, "a gather");
-    std::vector<int> counts(static_cast<std::size_t>(size_)), offsets(static_cast<std::size_t>(size_));
-    MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (root()) {
-      std::size_t total = 0;
-      for (int r = 0; r < size_; ++r) {
-        offsets[std::size_t(r)] = mpi_count(total, "a gather");
-        total += std::size_t(counts[std::size_t(r)]);
-      }
-      out.resize(total);
-      mpi_count(total, "a gather");
+    // Every rank learns every size first, so that a gather too large for MPI's int counts is
+    // refused on every rank alike (none is left waiting in the gather).
+    const std::int64_t mine = std::int64_t(bytes);
+    const std::vector<std::int64_t> sizes = all_gather(&mine, 1);
+    std::int64_t total = 0;
+    for (const std::int64_t n : sizes) total += n;
+    if (total > std::int64_t(std::numeric_limits<int>::max()))
+      throw std::runtime_error("MPI: a gather of " + std::to_string(total) +
+                               " bytes to the first rank is more than 2^31 - 1 (fewer snapshot particles: "
+                               "output.snapshot_particles)");
+    std::vector<int> counts, offsets;
+    for (const std::int64_t n : sizes) {
+      offsets.push_back(counts.empty() ? 0 : offsets.back() + counts.back());
+      counts.push_back(int(n));
     }
-    MPI_Gatherv(data, mine, MPI_BYTE, out.data(), counts.data(), offsets.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
-    bytes_sent_ += std::int64_t(bytes) + std::int64_t(sizeof mine);
+    if (root()) out.resize(std::size_t(total));
+    MPI_Gatherv(data, int(bytes), MPI_BYTE, out.data(), counts.data(), offsets.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
+    ++collectives_;
+    bytes_sent_ += mine;
     return out;
   }
 #endif
@@ -121,6 +130,7 @@ AgreedFailure Communicator::agree(int code, const std::string& message) const {
   MPI_Bcast(head, 2, MPI_INT64_T, first, MPI_COMM_WORLD);
   std::string text = rank_ == first ? message : std::string(std::size_t(head[1]), ' ');
   MPI_Bcast(text.data(), int(head[1]), MPI_CHAR, first, MPI_COMM_WORLD);
+  ++collectives_;
   bytes_sent_ += std::int64_t(sizeof first);
   f = {int(head[0]), first, text};
 #endif
@@ -150,6 +160,9 @@ MpiSession::MpiSession(int* argc, char*** argv) {
   if (!launched_by_mpi()) return;
   int provided = 0;
   MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  // Only the main thread calls MPI, outside the kernels' parallel regions: funneled is enough.
+  if (provided < MPI_THREAD_FUNNELED)
+    std::fprintf(stderr, "spoutflow: note: this MPI gives thread level %d, below MPI_THREAD_FUNNELED\n", provided);
   Communicator& w = mutable_world();
   w.mpi_ = true;
   MPI_Comm_rank(MPI_COMM_WORLD, &w.rank_);
@@ -162,6 +175,16 @@ MpiSession::MpiSession(int* argc, char*** argv) {
 #else
   (void)argc;
   (void)argv;
+  // A launcher started several copies of a build without MPI: each would run the whole scene into
+  // the same folder.
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    const char* n = std::getenv(v);
+    if (n && std::atoi(n) > 1) {
+      std::fprintf(stderr, "spoutflow: started as one of %s processes (%s), but this build has no MPI: rebuild with "
+                   "-DSPOUTFLOW_MPI=ON (Open MPI: libopenmpi-dev), or run it without mpirun\n", n, v);
+      std::exit(2);
+    }
+  }
 #endif
 }
 

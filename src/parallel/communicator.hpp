@@ -55,13 +55,15 @@ class Communicator {
   // Ends every rank now with `code` (a failure met where the others may be inside a collective).
   [[noreturn]] void abort(int code) const;
 
-  // Bytes this rank has sent through the collectives above (the scaling model's counts).
+  // Bytes this rank has sent through the collectives above, and how many collectives it took part
+  // in (the scaling model's counts: perf/scaling.py).
   std::int64_t bytes_sent() const { return bytes_sent_; }
+  std::int64_t collectives() const { return collectives_; }
 
  private:
   friend class MpiSession;
   int rank_ = 0, size_ = 1, node_rank_ = 0, node_size_ = 1;
-  mutable std::int64_t bytes_sent_ = 0;
+  mutable std::int64_t bytes_sent_ = 0, collectives_ = 0;
   bool mpi_ = false;
   void* node_comm_ = nullptr;   // MPI_Comm of this node's ranks (opaque here: mpi.h stays in the .cpp)
 };

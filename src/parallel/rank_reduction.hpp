@@ -4,6 +4,7 @@
 // instants (not particles) is the same on every rank and is not summed.
 #pragma once
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "communicator.hpp"

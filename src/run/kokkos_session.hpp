@@ -7,13 +7,16 @@
 #include <vector>
 
 #include "kokkos_compat.hpp"
+#if defined(KOKKOS_ENABLE_CUDA)
+#include <cuda_runtime_api.h>
+#endif
 
 namespace spoutflow {
 
 class KokkosSession {
  public:
-  // node_rank >= 0 (a rank under MPI) in a GPU build: one GPU per rank of a node, rank k on GPU k,
-  // unless a --kokkos-device... or --kokkos-num-devices flag says otherwise.
+  // node_rank >= 0 (a rank under MPI) in a GPU build: rank k of a node on visible GPU k modulo their
+  // number, unless a --kokkos-device... or --kokkos-num-devices flag says otherwise.
   KokkosSession(int threads, const std::vector<std::string>& passthrough, int node_rank = -1) {
     // Unpinned threads unless the user says otherwise: on shared 2-vCPU machines pinning buys
     // nothing, and Kokkos warns when the variable is unset.
@@ -26,7 +29,12 @@ class KokkosSession {
     for (const auto& a : passthrough)
       device_given = device_given || a.rfind("--kokkos-device", 0) == 0 || a.rfind("--kokkos-num-devices", 0) == 0 ||
                      a.rfind("--kokkos-map-device", 0) == 0;
-    if (node_rank >= 0 && !device_given) args_.push_back(compat::device_id_flag(node_rank));
+    if (node_rank >= 0 && !device_given) {
+      // the visible GPUs in turn (one per rank, or one for all where CUDA_VISIBLE_DEVICES gives each rank its own)
+      int devices = 0;
+      if (cudaGetDeviceCount(&devices) != cudaSuccess || devices < 1) devices = 1;
+      args_.push_back(compat::device_id_flag(node_rank % devices));
+    }
 #else
     (void)node_rank;
 #endif

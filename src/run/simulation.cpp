@@ -16,20 +16,6 @@ std::vector<RunResult> run_pass_float(const std::vector<Scene>& m, const RunOpti
 std::vector<RunResult> run_pass_double(const std::vector<Scene>& m, const RunOptions& o);   // one_pass_double.cpp
 
 namespace {
-// What a run on several ranks cannot do yet, refused on every rank before anything runs.
-void refuse_on_ranks(const Scene& s, const RunOptions& opts, int ranks) {
-  const std::string on = " on " + std::to_string(ranks) + " ranks: ";
-  if (!opts.restart_from.empty())
-    throw SceneError("--restart" + on + "a checkpoint is continued by one process (run it without mpirun)");
-  if (opts.write_outputs && s.checkpoint == CheckpointWhen::end)
-    throw SceneError(s.source + ": output.checkpoint = \"end\"" + on +
-                     "checkpoints are written by one process only: set output.checkpoint = \"none\" "
-                     "(--set output.checkpoint=none), or run without mpirun");
-  if (opts.write_outputs && s.checkpoint_interval > 0)
-    throw SceneError(s.source + ": output.checkpoint_interval > 0" + on +
-                     "checkpoints are written by one process only: set output.checkpoint_interval = 0, or run without mpirun");
-}
-
 // check_runnable on several ranks: the memory of this node is judged for its ranks' blocks of
 // particles (and their copies of the gas), the rest for the whole scene.
 double check_runnable_on_ranks(const Scene& s, const Communicator& ranks) {
@@ -48,12 +34,11 @@ double check_runnable_on_ranks(const Scene& s, const Communicator& ranks) {
 }
 }  // namespace
 
-double check_scene_run(const Scene& s, const RunOptions& opts) {
+double check_scene_run(const Scene& s) {
   const Communicator& ranks = Communicator::world();
   double free = 0.0;
   collectively(ranks, [&] {
     if (ranks.size() > 1) {
-      refuse_on_ranks(s, opts, ranks.size());
       free = check_runnable_on_ranks(s, ranks);
     } else {
       free = check_runnable(s);
@@ -63,7 +48,7 @@ double check_scene_run(const Scene& s, const RunOptions& opts) {
 }
 
 RunResult run_scene(const Scene& s, const RunOptions& opts) {
-  check_scene_run(s, opts);
+  check_scene_run(s);
   const Communicator& ranks = Communicator::world();
   collectively(ranks, [&] {
     if (opts.write_outputs && ranks.root()) prepare_output_dir(s.output_dir);

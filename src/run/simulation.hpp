@@ -162,6 +162,7 @@ struct RunResult {
   int ranks = 1;
   std::int64_t rank_particles_min = 0, rank_particles_max = 0;   // the smallest and largest block
   double rank_bytes_per_step = 0.0;   // bytes the ranks sent each other per step (sums, gathers), all ranks
+  double rank_collectives_per_step = 0.0;   // collectives (sums, gathers) per step, each rank
   std::uint64_t seed = 0;
   std::string precision, integrator, drag, gas, walls;   // walls: "fixed" fast path or "models"
   bool rotation = false;
@@ -202,10 +203,10 @@ struct RunOptions {
   std::string restart_from;      // checkpoint to continue from ("" : start fresh)
 };
 
-// Every check run_scene makes before it starts (check_runnable; on several ranks, what they
-// cannot do yet and the memory of this node's share), by every rank; the free share of the
-// injection region. Throws as check_runnable does.
-double check_scene_run(const Scene& scene, const RunOptions& opts);
+// Every check run_scene makes before it starts (check_runnable; on several ranks with the memory
+// of this node's share), by every rank; the free share of the injection region. Throws as
+// check_runnable does.
+double check_scene_run(const Scene& scene);
 
 // Throws SceneError for a scene that cannot run (memory, injection region, a checkpoint at or
 // past the end), IoError for a checkpoint that is refused or an output that cannot be written.

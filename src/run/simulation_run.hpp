@@ -21,6 +21,7 @@
 #include "two_way_coupling.hpp"
 #include "impact_statistics.hpp"
 #include "progress.hpp"
+#include "rank_checkpoint.hpp"
 #include "rank_reduction.hpp"
 #include "root_output.hpp"
 #include "run_statistics.hpp"
@@ -103,21 +104,6 @@ void visit_state(Archive& ar, const ParticleStore<Real, Mem>& p, const RunStatis
       ar.io("lattice/sampler", lat->gas.vel);
       visit_spinup(ar, lat->report);
     }
-  }
-}
-
-// Ids are 0..n-1, each once (injection.hpp); snapshots place particle i at row id(i) and the
-// sort keys on it, so a checkpoint whose ids are not that is refused, not trusted.
-template <class Real, class Mem>
-void require_id_permutation(const ParticleStore<Real, Mem>& p, const std::string& path) {
-  const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
-  std::vector<bool> seen(p.size(), false);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (id(i) >= p.size() || seen[id(i)])
-      throw IoError(path + ": particles/id holds " + std::to_string(id(i)) + " at row " + std::to_string(i) + ": the ids of " +
-                    std::to_string(p.size()) + " particles must be 0.." + std::to_string(p.size() - 1) +
-                    ", each once (a damaged or foreign checkpoint)");
-    seen[id(i)] = true;
   }
 }
 
@@ -331,14 +317,21 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   double earlier_seconds = 0.0;     // wall-clock of the earlier parts of a restarted run (information only)
   std::vector<std::string> written;   // files written into the output folder, relative to it (output_folder.hpp)
   if (!opts.restart_from.empty()) {
-    CheckpointReader in(opts.restart_from, state_text, SPOUTFLOW_VERSION);
-    visit_state(in, p, st, series, done, earlier_seconds, lat);
-    require_id_permutation(p, opts.restart_from);
+    // Every rank reads the checkpoint, whatever the rank count that wrote it: its block of ids, and
+    // on the first rank the sums (rank_checkpoint.hpp). Ids 0..n-1 each once, or it is refused:
+    // snapshots place particle i at row id(i) and the sort keys on it.
+    collectively(ranks, [&] {
+      RankCheckpointReader in(ranks, block, std::uint64_t(s.count), opts.restart_from, state_text, SPOUTFLOW_VERSION);
+      visit_state(in, p, st, series, done, earlier_seconds, lat);
+    });
     if (done >= nsteps)
       throw SceneError(s.source + ": the checkpoint " + opts.restart_from + " is at step " + std::to_string(done) +
                        " (t = " + std::to_string(double(done) * s.dt) + " s) and the run ends at step " +
                        std::to_string(nsteps) + ": give a longer --time or --steps to continue it");
   } else {
+    // Every rank has its arrays and its gas (an allocation that failed on one rank is learnt here,
+    // before the first sum: Communicator::agree pairs with the final one in main).
+    collectively(ranks, [] {});
     inject_scene_particles(exec, p, bed, s, block, ranks);
     init_tracking(exec, p, zones, st);
     if constexpr (has_lattice) start_gas(*lat, s, opts, written, ranks);
@@ -356,19 +349,21 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   const std::int64_t kept_step =
       opts.write_outputs && done > 0 && holds_checkpoint(s.output_dir, opts.restart_from) ? done : 0;
   std::optional<SnapshotSeries> snapshots;   // the first rank's: it writes the frames the others send it
-  if (ranks.root() && (snap_every > 0 || (kept_step > 0 && SnapshotSeries::found_in(s.output_dir))))
-    snapshots.emplace(s.output_dir, kept_step);
+  collectively(ranks, [&] {   // it makes the snapshot folder
+    if (ranks.root() && (snap_every > 0 || (kept_step > 0 && SnapshotSeries::found_in(s.output_dir))))
+      snapshots.emplace(s.output_dir, kept_step);
+  });
   const std::string checkpoint_path = s.output_dir + "/checkpoint.h5";
   double total_seconds = earlier_seconds;
   auto write_checkpoint = [&](std::int64_t step) {
     Kokkos::fence();
-    CheckpointWriter out(checkpoint_path, state_text, SPOUTFLOW_VERSION);
+    RankCheckpointWriter out(ranks, checkpoint_path, state_text, SPOUTFLOW_VERSION);   // the first rank writes
     visit_state(out, p, st, series, step, total_seconds, lat);
     out.commit();
   };
 
   std::optional<ParticleSorter<Exec>> sorter;
-  if (s.sort_interval > 0) sorter.emplace(p.size(), sort_grid_of(s));
+  if (s.sort_interval > 0) sorter.emplace(p.size(), sort_grid_of(s), block.first);
   const TrackingPermutation sort_tracking{st};
 
   RunResult res;
@@ -378,7 +373,7 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   Kokkos::fence();
   Kokkos::Timer timer;
   double stats_seconds = 0.0, sort_seconds = 0.0, measure_start = 0.0;
-  const std::int64_t sent_before = ranks.bytes_sent();
+  const std::int64_t sent_before = ranks.bytes_sent(), collectives_before = ranks.collectives();
   for (std::int64_t step = first; step <= nsteps; ++step) {
     prm.step = std::uint64_t(step);
     const bool measuring = step > warm_steps;
@@ -436,7 +431,9 @@ RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, b
   Kokkos::fence();
   res.wall_seconds = timer.seconds();
   total_seconds = earlier_seconds + res.wall_seconds;
-  res.rank_bytes_per_step = double(ranks.sum(ranks.bytes_sent() - sent_before)) / double(std::max<std::int64_t>(1, nsteps - done));
+  const double loop_steps = double(std::max<std::int64_t>(1, nsteps - done));
+  res.rank_collectives_per_step = double(ranks.collectives() - collectives_before) / loop_steps;
+  res.rank_bytes_per_step = double(ranks.sum(ranks.bytes_sent() - sent_before)) / loop_steps;
   if (opts.write_outputs && (s.checkpoint == CheckpointWhen::end || ckpt_every > 0)) {
     write_checkpoint(nsteps);
     res.checkpoint = checkpoint_path;
