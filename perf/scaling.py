@@ -6,7 +6,7 @@ through lattice.field_file, so the runs time the particles):
   strong   the flagship's particles on 1 process x 1 thread, 1 x 2 threads, 2 ranks x 1 thread
   weak     half of them on 1 rank x 1 thread, all on 2 ranks x 1 thread
   coupling the flagship's lattice advanced with the particles (transient, two-way) on 2 ranks,
-           short: the bytes and collectives per step the code counted
+           short, after a short spin-up of its own: the bytes and collectives per step the code counted
 Modelled, from the measured 1-thread particle rate, the spin-up's MLUPS per thread and the counted bytes and
 collectives per step, for a network of --bandwidth Gb/s and --latency us:
   t_step(R) = n_R / rate_1  +  t_gas  +  c (2 log2 R) alpha  +  2 (R-1)/R  b / beta
@@ -62,9 +62,12 @@ def measure(a):
     runs["weak2"] = runs["2x1"]
     for coupling in ("transient", "two-way"):
         print(f"[scaling] {coupling}: 2 ranks x 1 thread, {a.coupled_time} s", file=sys.stderr)
-        runs[coupling] = spoutflow(a.cli, 2, 1, ["-n", str(n), "--set", f"lattice.field_file={field}", "--set",
-                                                 f"lattice.coupling={coupling}", "--time", str(a.coupled_time),
-                                                 "--warmup", str(a.coupled_time / 2)], os.path.join(work, coupling))
+        # a saved field is frozen only: a short spin-up of its own (the bytes and collectives are the point)
+        short_gas = ["--set", "lattice.spinup_time=0.002", "--set", "lattice.average_time=0.001", "--set",
+                     "lattice.average_tolerance=0"]
+        runs[coupling] = spoutflow(a.cli, 2, 1, ["-n", str(n), "--set", f"lattice.coupling={coupling}", "--time",
+                                                 str(a.coupled_time), "--warmup", str(a.coupled_time / 2)] + short_gas,
+                                   os.path.join(work, coupling))
     # the lattice's rate on one thread: the spin-up's (2 threads) halved
     runs["mlups_1thread"] = spun["lattice"]["spinup_mlups"] / spun["threads"]
     return runs
@@ -89,8 +92,8 @@ def report(runs, a):
     out = []
     now = datetime.date.today().isoformat()
     out.append("# Scaling on MPI ranks: measured here, modelled for a cluster\n")
-    out.append(f"Written by `perf/scaling.py` on {now}, {platform.node() and 'this machine'} "
-               f"({os.cpu_count()} cores), the flagship `scenes/wurster.toml` with {a.particles} particles over "
+    out.append(f"Written by `perf/scaling.py` on {now}, {a.machine} "
+               f"({os.cpu_count()} cores, {platform.machine()}), the flagship `scenes/wurster.toml` with {a.particles} particles over "
                f"{a.time} s (its frozen gas read from one spin-up), `--snapshots 0`. Rates are particle-steps/s "
                "of the whole run's time loop.\n")
     out.append("## Measured\n")
@@ -112,8 +115,9 @@ def report(runs, a):
     weak_eff = runs["weak2"]["particle_steps_per_s"] / (2 * runs["weak1"]["particle_steps_per_s"])
     out.append(f"\nStrong scaling 1 -> 2 ranks: x{r21['particle_steps_per_s'] / rate1:.2f} "
                f"(1 process x 2 threads: x{r12['particle_steps_per_s'] / rate1:.2f}); weak-scaling efficiency 1 -> 2 "
-               f"ranks: {100 * weak_eff:.0f} %. The frozen gas sends nothing per step but the end's sums (the bytes "
-               "above are those, spread over the steps); two-way coupling sums the lattice's force array every step.\n")
+               f"ranks: {100 * weak_eff:.0f} %. The frozen gas sends nothing per step: the statistics are summed once, "
+               "after the last step (about 100 kB per rank, outside these counts); two-way coupling sums the lattice's "
+               "force array every step.\n")
     out.append("## Modelled\n")
     out.append(f"Network: {a.bandwidth:g} Gb/s, {a.latency:g} us per message; per-rank rate {rate1:.3g} particle-steps/s "
                f"(1 thread, measured), the lattice at {mlups1:g} MLUPS per thread ({cells} cells x "
@@ -155,6 +159,7 @@ def main():
     ap.add_argument("--bandwidth", type=float, default=100.0, help="network Gb/s")
     ap.add_argument("--latency", type=float, default=2.0, help="network us per message")
     ap.add_argument("--work", default="/tmp/spoutflow-scaling")
+    ap.add_argument("--machine", default="this machine", help="the machine's name in the text (perf/RESULTS.md's)")
     ap.add_argument("--write", action="store_true", help="write perf/SCALING.md")
     a = ap.parse_args()
     text = report(measure(a), a)

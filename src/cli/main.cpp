@@ -614,7 +614,7 @@ int main(int argc, char** argv) {
   run->add_option("--restart", ra.restart,
                   "continue from a checkpoint of the same scene and options (a restart may change only " +
                       spoutflow::restart_changeable_keys() + ")")
-      ->check(CLI::ExistingFile);
+;   // a missing file is the reader's error, on every rank (a parse error on some ranks only would hang the others)
   CLI::App* cmp = app.add_subcommand("compare", "run a scene once per wall-impact model and tabulate the velocities");
   add_run_options(cmp);
   add_settings(cmp);

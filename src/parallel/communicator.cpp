@@ -1,6 +1,7 @@
 // communicator.cpp: the MPI calls of communicator.hpp (C API of Open MPI, or none without MPI).
 #include "communicator.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -83,24 +84,38 @@ std::vector<unsigned char> Communicator::gather_bytes(const void* data, std::siz
   std::vector<unsigned char> out;
 #ifdef SPOUTFLOW_HAVE_MPI
   if (mpi_ && size_ > 1) {
-    // Every rank learns every size first, so that a gather too large for MPI's int counts is
-    // refused on every rank alike (none is left waiting in the gather).
+    // Every rank learns every size, then the bytes go in rounds of at most 2^31 - 1 in all (MPI's
+    // counts and displacements are ints): rank r's k-th piece is its bytes [k per, (k + 1) per).
     const std::int64_t mine = std::int64_t(bytes);
     const std::vector<std::int64_t> sizes = all_gather(&mine, 1);
-    std::int64_t total = 0;
-    for (const std::int64_t n : sizes) total += n;
-    if (total > std::int64_t(std::numeric_limits<int>::max()))
-      throw std::runtime_error("MPI: a gather of " + std::to_string(total) +
-                               " bytes to the first rank is more than 2^31 - 1 (fewer snapshot particles: "
-                               "output.snapshot_particles)");
-    std::vector<int> counts, offsets;
-    for (const std::int64_t n : sizes) {
-      offsets.push_back(counts.empty() ? 0 : offsets.back() + counts.back());
-      counts.push_back(int(n));
+    const std::int64_t per = std::max<std::int64_t>(1, std::numeric_limits<int>::max() / size_);
+    std::vector<std::int64_t> at(sizes.size(), 0);   // where rank r's bytes start in `out`
+    std::int64_t total = 0, rounds = 0;
+    for (std::size_t r = 0; r < sizes.size(); ++r) {
+      at[r] = total;
+      total += sizes[r];
+      rounds = std::max(rounds, (sizes[r] + per - 1) / per);
     }
     if (root()) out.resize(std::size_t(total));
-    MPI_Gatherv(data, int(bytes), MPI_BYTE, out.data(), counts.data(), offsets.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
-    ++collectives_;
+    const auto* src = static_cast<const unsigned char*>(data);
+    std::vector<unsigned char> piece;
+    std::vector<int> counts(sizes.size()), offsets(sizes.size());
+    for (std::int64_t k = 0; k < rounds; ++k) {
+      auto part = [&](std::int64_t n) { return int(std::clamp<std::int64_t>(n - k * per, 0, per)); };
+      int room = 0;
+      for (std::size_t r = 0; r < sizes.size(); ++r) {
+        counts[r] = part(sizes[r]);
+        offsets[r] = room;
+        room += counts[r];
+      }
+      if (root()) piece.resize(std::size_t(room));
+      MPI_Gatherv(src + std::min(mine, k * per), part(mine), MPI_BYTE, piece.data(), counts.data(), offsets.data(),
+                  MPI_BYTE, 0, MPI_COMM_WORLD);
+      ++collectives_;
+      if (root())
+        for (std::size_t r = 0; r < sizes.size(); ++r)
+          std::memcpy(out.data() + at[r] + k * per, piece.data() + offsets[r], std::size_t(counts[r]));
+    }
     bytes_sent_ += mine;
     return out;
   }
@@ -125,13 +140,13 @@ AgreedFailure Communicator::agree(int code, const std::string& message) const {
 #ifdef SPOUTFLOW_HAVE_MPI
   int first = code != 0 ? rank_ : size_;
   MPI_Allreduce(MPI_IN_PLACE, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  ++collectives_;
+  bytes_sent_ += std::int64_t(sizeof first);
   if (first == size_) return f;
   std::int64_t head[2] = {code, std::int64_t(message.size())};
   MPI_Bcast(head, 2, MPI_INT64_T, first, MPI_COMM_WORLD);
   std::string text = rank_ == first ? message : std::string(std::size_t(head[1]), ' ');
   MPI_Bcast(text.data(), int(head[1]), MPI_CHAR, first, MPI_COMM_WORLD);
-  ++collectives_;
-  bytes_sent_ += std::int64_t(sizeof first);
   f = {int(head[0]), first, text};
 #endif
   return f;

@@ -293,163 +293,243 @@ struct TrackingPermutation {
   }
 };
 
+// One run's time loop, in the phases a step goes through (run_with below reads as their order).
+// The gas is the analytic field or a lattice (Lattice = NoLattice: none); on several ranks each
+// holds a block of the particle ids and the gas is the same on every rank.
+template <class Real, class Drag, class Integrator, class Walls, class Bed, class Lattice>
+class TimeLoop {
+ public:
+  static constexpr bool has_lattice = !std::is_same_v<Lattice, NoLattice>;
+
+  TimeLoop(const Scene& s, const RunOptions& opts, const Walls& walls, bool rotation, const Bed& bed, Lattice* lat)
+      : s_(s), opts_(opts), walls_(walls), rotation_(rotation), bed_(bed), lat_(lat), zones_(analytic_of(bed)),
+        analytic_gas_(gas_params(s)), prm_(push_params<Real>(s)), drag_(drag_law<Drag>(s)),
+        ranks_(Communicator::world()), block_(IdBlock::of(std::uint64_t(s.count), ranks_.rank(), ranks_.size())),
+        p_(std::size_t(block_.count), rotation), st_(statistics_layout(s), p_.size(), tally::size),
+        series_(zone_series_of(s)), cadence_(s), state_text_(scene_state_text(s)), bed_host_(s.geometry) {}
+
+  // Phase 0: the state at the first step, read from a checkpoint (any rank count wrote it: each
+  // rank takes its block of ids, the first rank the sums; rank_checkpoint.hpp) or made: the
+  // particles injected, the tracking started, the gas spun up. Then the outputs' cadences.
+  void start() {
+    if (!opts_.restart_from.empty()) restore();
+    else begin();
+    auto every = [this](double interval) {   // from step 0: a restarted run writes where the whole run would
+      return opts_.write_outputs && interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / s_.dt)) : 0;
+    };
+    snap_every_ = every(s_.snapshot_interval);
+    ckpt_every_ = every(s_.checkpoint_interval);
+    // A restart in its checkpoint's folder continues the snapshots there (and re-indexes them,
+    // snapshots on or off); one into another folder starts a series of its own.
+    kept_step_ = opts_.write_outputs && done_ > 0 && holds_checkpoint(s_.output_dir, opts_.restart_from) ? done_ : 0;
+    collectively(ranks_, [&] {   // the first rank's series makes the snapshot folder
+      if (ranks_.root() && (snap_every_ > 0 || (kept_step_ > 0 && SnapshotSeries::found_in(s_.output_dir))))
+        snapshots_.emplace(s_.output_dir, kept_step_);
+    });
+    if (s_.sort_interval > 0) sorter_.emplace(p_.size(), sort_grid_of(s_), block_.first);
+    res_.restart_step = done_;
+    progress_.emplace(opts_.quiet, opts_.progress_every, double(nsteps()) * s_.dt, s_.count, double(done_) * s_.dt);
+    Kokkos::fence();
+    timer_.reset();
+    sent_before_ = ranks_.bytes_sent();
+    collectives_before_ = ranks_.collectives();
+  }
+
+  std::int64_t first_step() const { return done_ + 1; }
+  std::int64_t nsteps() const { return cadence_.nsteps; }
+
+  // The step's number for the random numbers; the clock of the measured time starts with its first step.
+  void begin_step(std::int64_t step) {
+    prm_.step = std::uint64_t(step);
+    if (step == std::max(first_step(), cadence_.warm_steps + 1)) {
+      Kokkos::fence();
+      measure_start_ = timer_.seconds();
+    }
+  }
+
+  // Phase 1: the particles sorted by gas cell, on the global step count (a restarted run sorts
+  // where the whole run would).
+  void sort(std::int64_t step) {
+    if (!sorter_ || (step - 1) % s_.sort_interval != 0) return;
+    const double t0 = timer_.seconds();
+    sorter_->sort(p_, TrackingPermutation{st_});
+    Kokkos::fence();
+    sort_seconds_ += timer_.seconds() - t0;
+  }
+
+  // Phase 2 (two-way coupling): the particles' drag deposited into the lattice, summed over the ranks.
+  void deposit() {
+    if constexpr (has_lattice) {
+      if (!lat_->deposit) return;
+      deposit_drag(exec_, p_, lat_->gas, drag_, prm_, *lat_->deposit);
+      sum_over_ranks(ranks_, lat_->deposit->acc);   // every rank's particles drive the one gas
+      finish_force_deposit(exec_, *lat_->deposit, lat_->solver->force);
+    }
+  }
+
+  // Phase 3: the push (drag, gravity, wall impacts), with the circulation tracker inside it.
+  void push(std::int64_t step) {
+    const bool measuring = step > cadence_.warm_steps;
+    PushTally t;
+    auto push_in = [&](const auto& gas) {
+      return push_particles(exec_, p_, bed_, gas, drag_, Integrator{}, walls_, prm_, st_.impacts.measuring(measuring),
+                            circulation_tracker(st_, zones_, step, measuring));
+    };
+    if constexpr (has_lattice) t = push_in(lat_->gas);
+    else t = push_in(analytic_gas_);
+    for (int k = 0; k < tally::size; ++k) st_.push_tally(k) += t.v[k];
+  }
+
+  // Phase 4 (transient and two-way coupling): the gas advances with the particles.
+  void advance_gas() {
+    if constexpr (has_lattice) {
+      if (s_.lattice.coupling == Coupling::frozen) return;
+      lat_->solver->step(lat_->setup.substeps);
+      lat_->refresh(false);
+    }
+  }
+
+  // Phase 5: the statistics of the step (sample_step).
+  void sample(std::int64_t step) {
+    const double t0 = timer_.seconds();
+    sample_step(exec_, p_, zones_, st_, series_, cadence_, step);
+    stats_seconds_ += timer_.seconds() - t0;
+  }
+
+  // Phase 6: snapshots (the particles gathered to the first rank, which writes) and checkpoints.
+  void write(std::int64_t step) {
+    if (snap_every_ > 0 && (step % snap_every_ == 0 || step == nsteps())) snapshot(step);
+    if (ckpt_every_ > 0 && step % ckpt_every_ == 0 && step < nsteps()) {
+      total_seconds_ = earlier_seconds_ + timer_.seconds();
+      checkpoint(step);
+    }
+  }
+
+  // The progress line (the first rank's).
+  void report(std::int64_t step) {
+    progress_->update(timer_.seconds(), double(step) * s_.dt, step - first_step() + 1, step == nsteps());
+  }
+
+  // After the last step: the final checkpoint, the outputs' list, the results summed over the ranks.
+  RunResult finish() {
+    Kokkos::fence();
+    res_.wall_seconds = timer_.seconds();
+    total_seconds_ = earlier_seconds_ + res_.wall_seconds;
+    const double loop_steps = double(std::max<std::int64_t>(1, nsteps() - done_));
+    res_.rank_collectives_per_step = double(ranks_.collectives() - collectives_before_) / loop_steps;
+    res_.rank_bytes_per_step = double(ranks_.sum(ranks_.bytes_sent() - sent_before_)) / loop_steps;
+    if (opts_.write_outputs && (s_.checkpoint == CheckpointWhen::end || ckpt_every_ > 0)) {
+      checkpoint(nsteps());
+      res_.checkpoint = s_.output_dir + "/checkpoint.h5";
+      written_.push_back("checkpoint.h5");
+    }
+    if (snapshots_) written_.insert(written_.end(), snapshots_->written().begin(), snapshots_->written().end());
+    res_.output_files = std::move(written_);
+    res_.kept_through_step = kept_step_;
+    LoopClock clock;
+    clock.wall_seconds = res_.wall_seconds;
+    clock.measure_start = measure_start_;
+    clock.stats_seconds = stats_seconds_;
+    clock.sort_seconds = sort_seconds_;
+    clock.first = first_step();
+    finish_result<Real, Drag, Integrator, Walls>(s_, p_, st_, series_, rotation_, bed_, lat_, clock, s_.count, res_, ranks_);
+    return std::move(res_);
+  }
+
+ private:
+  // Every rank reads the checkpoint; ids 0..n-1 each once, or it is refused (snapshots place
+  // particle i at row id(i) and the sort keys on it).
+  void restore() {
+    collectively(ranks_, [&] {
+      RankCheckpointReader in(ranks_, block_, std::uint64_t(s_.count), opts_.restart_from, state_text_, SPOUTFLOW_VERSION);
+      visit_state(in, p_, st_, series_, done_, earlier_seconds_, lat_);
+    });
+    total_seconds_ = earlier_seconds_;
+    if (done_ >= nsteps())
+      throw SceneError(s_.source + ": the checkpoint " + opts_.restart_from + " is at step " + std::to_string(done_) +
+                       " (t = " + std::to_string(double(done_) * s_.dt) + " s) and the run ends at step " +
+                       std::to_string(nsteps()) + ": give a longer --time or --steps to continue it");
+  }
+
+  void begin() {
+    // Every rank has its arrays and its gas (an allocation that failed on one rank is learnt here,
+    // before the first sum: Communicator::agree pairs with the final one in main).
+    collectively(ranks_, [] {});
+    inject_scene_particles(exec_, p_, bed_, s_, block_, ranks_);
+    init_tracking(exec_, p_, zones_, st_);
+    if constexpr (has_lattice) start_gas(*lat_, s_, opts_, written_, ranks_);
+  }
+
+  void snapshot(std::int64_t step) {
+    ParticleFrame f = particle_frame(p_, bed_host_, step, double(step) * s_.dt, block_.first);
+    if (s_.snapshot_particles > 0) keep_lowest_ids(f, std::size_t(s_.snapshot_particles));
+    gather_to_root(ranks_, f);   // the blocks in rank order: the rows stay in id order
+    res_.snapshots += 1;
+    root_output(ranks_, [&] {
+      snapshots_->add(f);
+      if constexpr (has_lattice) {   // a gas that changes is snapshotted with the particles (gas.xdmf)
+        if (s_.lattice.coupling != Coupling::frozen) snapshots_->add(lat_->frame(step, double(step) * s_.dt));
+      }
+    });
+  }
+
+  void checkpoint(std::int64_t step) {
+    Kokkos::fence();
+    RankCheckpointWriter out(ranks_, s_.output_dir + "/checkpoint.h5", state_text_, SPOUTFLOW_VERSION);   // the first rank writes
+    visit_state(out, p_, st_, series_, step, total_seconds_, lat_);
+    out.commit();
+  }
+
+  const Scene& s_;
+  const RunOptions& opts_;
+  const Walls& walls_;
+  const bool rotation_;
+  const Bed& bed_;
+  Lattice* lat_;
+  const Exec exec_{};
+  const SpoutBed<Real>& zones_;   // zones and statistics use the exact geometry
+  const SpoutGas<Real> analytic_gas_;
+  PushParams<Real> prm_;
+  const Drag drag_;
+  const Communicator& ranks_;
+  const IdBlock block_;
+  ParticleStore<Real> p_;
+  const RunStatistics<Mem> st_;   // every accumulator of the run (kernels/run_statistics.hpp; a checkpoint saves it whole)
+  const ZoneSeries series_;       // the time series from step 1 (zone_series.hpp)
+  const SampleCadence cadence_;
+  const std::string state_text_;
+  const SpoutBed<double> bed_host_;
+  std::int64_t done_ = 0;              // last step done
+  double earlier_seconds_ = 0.0;       // wall-clock of the earlier parts of a restarted run (information only)
+  double total_seconds_ = 0.0;
+  std::vector<std::string> written_;   // files written into the output folder, relative to it (output_folder.hpp)
+  std::int64_t snap_every_ = 0, ckpt_every_ = 0, kept_step_ = 0;
+  std::optional<SnapshotSeries> snapshots_;   // the first rank's: it writes the frames the others send it
+  std::optional<ParticleSorter<Exec>> sorter_;
+  std::optional<Progress> progress_;
+  RunResult res_;
+  Kokkos::Timer timer_;
+  double stats_seconds_ = 0.0, sort_seconds_ = 0.0, measure_start_ = 0.0;
+  std::int64_t sent_before_ = 0, collectives_before_ = 0;
+};
+
 template <class Real, class Drag, class Integrator, class Walls, class Bed, class Lattice>
 RunResult run_with(const Scene& s, const RunOptions& opts, const Walls& walls, bool rotation, const Bed& bed,
                    Lattice* lat) {
-  constexpr bool has_lattice = !std::is_same_v<Lattice, NoLattice>;
   compat::ScopedRegion region("spoutflow::run");
-  const Exec exec;
-  const SpoutBed<Real>& zones = analytic_of(bed);   // zones and statistics use the exact geometry
-  const SpoutGas<Real> analytic_gas(gas_params(s));
-  PushParams<Real> prm = push_params<Real>(s);
-  const Drag drag = drag_law<Drag>(s);
-  // On several ranks each holds a block of the particle ids; the gas is the same on every rank.
-  const Communicator& ranks = Communicator::world();
-  const IdBlock block = IdBlock::of(std::uint64_t(s.count), ranks.rank(), ranks.size());
-
-  ParticleStore<Real> p(std::size_t(block.count), rotation);
-  // Every accumulator of the run, in one struct (kernels/run_statistics.hpp; a checkpoint saves it whole).
-  const RunStatistics<Mem> st(statistics_layout(s), p.size(), tally::size);
-  const ZoneSeries series = zone_series_of(s);   // the time series from step 1 (zone_series.hpp)
-  const std::int64_t nsteps = s.total_steps();
-  const std::string state_text = scene_state_text(s);
-  std::int64_t done = 0;            // last step done
-  double earlier_seconds = 0.0;     // wall-clock of the earlier parts of a restarted run (information only)
-  std::vector<std::string> written;   // files written into the output folder, relative to it (output_folder.hpp)
-  if (!opts.restart_from.empty()) {
-    // Every rank reads the checkpoint, whatever the rank count that wrote it: its block of ids, and
-    // on the first rank the sums (rank_checkpoint.hpp). Ids 0..n-1 each once, or it is refused:
-    // snapshots place particle i at row id(i) and the sort keys on it.
-    collectively(ranks, [&] {
-      RankCheckpointReader in(ranks, block, std::uint64_t(s.count), opts.restart_from, state_text, SPOUTFLOW_VERSION);
-      visit_state(in, p, st, series, done, earlier_seconds, lat);
-    });
-    if (done >= nsteps)
-      throw SceneError(s.source + ": the checkpoint " + opts.restart_from + " is at step " + std::to_string(done) +
-                       " (t = " + std::to_string(double(done) * s.dt) + " s) and the run ends at step " +
-                       std::to_string(nsteps) + ": give a longer --time or --steps to continue it");
-  } else {
-    // Every rank has its arrays and its gas (an allocation that failed on one rank is learnt here,
-    // before the first sum: Communicator::agree pairs with the final one in main).
-    collectively(ranks, [] {});
-    inject_scene_particles(exec, p, bed, s, block, ranks);
-    init_tracking(exec, p, zones, st);
-    if constexpr (has_lattice) start_gas(*lat, s, opts, written, ranks);
+  TimeLoop<Real, Drag, Integrator, Walls, Bed, Lattice> loop(s, opts, walls, rotation, bed, lat);
+  loop.start();
+  for (std::int64_t step = loop.first_step(); step <= loop.nsteps(); ++step) {
+    loop.begin_step(step);
+    loop.sort(step);
+    loop.deposit();
+    loop.push(step);
+    loop.advance_gas();
+    loop.sample(step);
+    loop.write(step);
+    loop.report(step);
   }
-
-  const SampleCadence cadence_of_samples(s);
-  const std::int64_t warm_steps = cadence_of_samples.warm_steps;
-  // Output cadences count from step 0, so a restarted run writes where the whole run would.
-  auto cadence = [&s](double interval) { return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / s.dt)) : 0; };
-  const std::int64_t snap_every = opts.write_outputs ? cadence(s.snapshot_interval) : 0;
-  const std::int64_t ckpt_every = opts.write_outputs ? cadence(s.checkpoint_interval) : 0;
-  const SpoutBed<double> bed_host(s.geometry);
-  // A restart in its checkpoint's folder continues the snapshots there (and re-indexes them,
-  // snapshots on or off); one into another folder starts a series of its own.
-  const std::int64_t kept_step =
-      opts.write_outputs && done > 0 && holds_checkpoint(s.output_dir, opts.restart_from) ? done : 0;
-  std::optional<SnapshotSeries> snapshots;   // the first rank's: it writes the frames the others send it
-  collectively(ranks, [&] {   // it makes the snapshot folder
-    if (ranks.root() && (snap_every > 0 || (kept_step > 0 && SnapshotSeries::found_in(s.output_dir))))
-      snapshots.emplace(s.output_dir, kept_step);
-  });
-  const std::string checkpoint_path = s.output_dir + "/checkpoint.h5";
-  double total_seconds = earlier_seconds;
-  auto write_checkpoint = [&](std::int64_t step) {
-    Kokkos::fence();
-    RankCheckpointWriter out(ranks, checkpoint_path, state_text, SPOUTFLOW_VERSION);   // the first rank writes
-    visit_state(out, p, st, series, step, total_seconds, lat);
-    out.commit();
-  };
-
-  std::optional<ParticleSorter<Exec>> sorter;
-  if (s.sort_interval > 0) sorter.emplace(p.size(), sort_grid_of(s), block.first);
-  const TrackingPermutation sort_tracking{st};
-
-  RunResult res;
-  res.restart_step = done;
-  const std::int64_t first = done + 1;
-  Progress progress(opts.quiet, opts.progress_every, double(nsteps) * s.dt, s.count, double(done) * s.dt);
-  Kokkos::fence();
-  Kokkos::Timer timer;
-  double stats_seconds = 0.0, sort_seconds = 0.0, measure_start = 0.0;
-  const std::int64_t sent_before = ranks.bytes_sent(), collectives_before = ranks.collectives();
-  for (std::int64_t step = first; step <= nsteps; ++step) {
-    prm.step = std::uint64_t(step);
-    const bool measuring = step > warm_steps;
-    if (step == std::max(first, warm_steps + 1)) {
-      Kokkos::fence();
-      measure_start = timer.seconds();
-    }
-    // On the global step count, so that a restarted run sorts where the whole run would.
-    if (sorter && (step - 1) % s.sort_interval == 0) {
-      const double t_sort = timer.seconds();
-      sorter->sort(p, sort_tracking);
-      Kokkos::fence();
-      sort_seconds += timer.seconds() - t_sort;
-    }
-    // The circulation tracker runs inside the push, on each particle's new position.
-    PushTally t;
-    if constexpr (has_lattice) {
-      if (lat->deposit) {   // two-way: the particles' drag goes into the lattice for this step
-        deposit_drag(exec, p, lat->gas, drag, prm, *lat->deposit);
-        sum_over_ranks(ranks, lat->deposit->acc);   // every rank's particles drive the one gas
-        finish_force_deposit(exec, *lat->deposit, lat->solver->force);
-      }
-      t = push_particles(exec, p, bed, lat->gas, drag, Integrator{}, walls, prm, st.impacts.measuring(measuring),
-                         circulation_tracker(st, zones, step, measuring));
-      if (s.lattice.coupling != Coupling::frozen) {   // the gas advances with the particles
-        lat->solver->step(lat->setup.substeps);
-        lat->refresh(false);
-      }
-    } else {
-      t = push_particles(exec, p, bed, analytic_gas, drag, Integrator{}, walls, prm, st.impacts.measuring(measuring),
-                         circulation_tracker(st, zones, step, measuring));
-    }
-    for (int k = 0; k < tally::size; ++k) st.push_tally(k) += t.v[k];
-    const double t0 = timer.seconds();
-    sample_step(exec, p, zones, st, series, cadence_of_samples, step);
-    stats_seconds += timer.seconds() - t0;
-    if (snap_every > 0 && (step % snap_every == 0 || step == nsteps)) {
-      ParticleFrame f = particle_frame(p, bed_host, step, double(step) * s.dt, block.first);
-      if (s.snapshot_particles > 0) keep_lowest_ids(f, std::size_t(s.snapshot_particles));
-      gather_to_root(ranks, f);   // the blocks in rank order: the rows stay in id order
-      res.snapshots += 1;
-      root_output(ranks, [&] {
-        snapshots->add(f);
-        if constexpr (has_lattice) {   // a gas that changes is snapshotted with the particles (gas.xdmf)
-          if (s.lattice.coupling != Coupling::frozen) snapshots->add(lat->frame(step, double(step) * s.dt));
-        }
-      });
-    }
-    if (ckpt_every > 0 && step % ckpt_every == 0 && step < nsteps) {
-      total_seconds = earlier_seconds + timer.seconds();
-      write_checkpoint(step);
-    }
-    progress.update(timer.seconds(), double(step) * s.dt, step - first + 1, step == nsteps);
-  }
-  Kokkos::fence();
-  res.wall_seconds = timer.seconds();
-  total_seconds = earlier_seconds + res.wall_seconds;
-  const double loop_steps = double(std::max<std::int64_t>(1, nsteps - done));
-  res.rank_collectives_per_step = double(ranks.collectives() - collectives_before) / loop_steps;
-  res.rank_bytes_per_step = double(ranks.sum(ranks.bytes_sent() - sent_before)) / loop_steps;
-  if (opts.write_outputs && (s.checkpoint == CheckpointWhen::end || ckpt_every > 0)) {
-    write_checkpoint(nsteps);
-    res.checkpoint = checkpoint_path;
-    written.push_back("checkpoint.h5");
-  }
-  if (snapshots) written.insert(written.end(), snapshots->written().begin(), snapshots->written().end());
-  res.output_files = std::move(written);
-  res.kept_through_step = kept_step;
-  LoopClock clock;
-  clock.wall_seconds = res.wall_seconds;
-  clock.measure_start = measure_start;
-  clock.stats_seconds = stats_seconds;
-  clock.sort_seconds = sort_seconds;
-  clock.first = first;
-  finish_result<Real, Drag, Integrator, Walls>(s, p, st, series, rotation, bed, lat, clock, s.count, res, ranks);
-  return res;
+  return loop.finish();
 }
 
 // The physics combination of a scene, chosen once (job.scene: a run's scene, or a one-pass
