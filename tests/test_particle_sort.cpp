@@ -181,3 +181,38 @@ TEST_CASE("A run sorted by gas cell every few steps ends with the same particles
   CHECK(sampled > 0);
   fs::remove_all(root);
 }
+
+// A rank holds the ids first .. first + n - 1 (src/parallel/communicator.hpp IdBlock): its keys
+// must stay inside the sorter's bins, also for the last cell (the box's far corner, where
+// escaped particles are clamped), where keys of ids beyond n would fall past the last bin.
+TEST_CASE("A rank's block of ids (first id > 0) sorts by cell, then id, within the sorter's bins", "[sort][ranks]") {
+  const std::size_t n = 600;
+  const std::uint32_t first = GENERATE(0u, 601u, 4000000u);
+  INFO("ids " << first << " .. " << first + n - 1);
+  const SortGrid g{0.0, 0.0, 0.0, 1.0 / 0.01, 4, 4, 4};
+  ParticleStore<double, Kokkos::HostSpace> p(n, /*rotation*/ false);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 0.04);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.id(i) = first + std::uint32_t(n - 1 - i);   // reversed
+    const bool corner = i % 2 == 0;               // half in the last cell and beyond the box
+    p.x(i) = corner ? 0.05 : u(rng);
+    p.y(i) = corner ? 0.05 : u(rng);
+    p.z(i) = corner ? 0.05 : u(rng);
+  }
+  ParticleSorter<Kokkos::DefaultHostExecutionSpace, Kokkos::HostSpace> sorter(n, g, first);
+  sorter.sort(p, [](const auto&) {});
+  Kokkos::fence();
+  std::vector<int> seen(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    REQUIRE(p.id(i) >= first);
+    REQUIRE(p.id(i) < first + n);
+    seen[p.id(i) - first] += 1;
+    if (i > 0) {
+      const std::uint64_t a = cell_of(g, p.x(i - 1), p.y(i - 1), p.z(i - 1)), b = cell_of(g, p.x(i), p.y(i), p.z(i));
+      CHECK((a < b || (a == b && p.id(i - 1) < p.id(i))));
+    }
+  }
+  CHECK(std::all_of(seen.begin(), seen.end(), [](int c) { return c == 1; }));
+  CHECK(cell_of(g, p.x(n - 1), p.y(n - 1), p.z(n - 1)) == g.cells() - 1);
+}

@@ -611,10 +611,11 @@ int main(int argc, char** argv) {
              "checkpoint.h5 and any snapshots");
   add_run_options(run);
   add_settings(run);
+  // Not checked by the parser: a missing file is the checkpoint reader's error, agreed on by every
+  // rank (a parse error on some ranks only, where a node does not see the file, would hang the others).
   run->add_option("--restart", ra.restart,
                   "continue from a checkpoint of the same scene and options (a restart may change only " +
-                      spoutflow::restart_changeable_keys() + ")")
-;   // a missing file is the reader's error, on every rank (a parse error on some ranks only would hang the others)
+                      spoutflow::restart_changeable_keys() + ")");
   CLI::App* cmp = app.add_subcommand("compare", "run a scene once per wall-impact model and tabulate the velocities");
   add_run_options(cmp);
   add_settings(cmp);

@@ -40,9 +40,11 @@ inline Share share_of(const std::string& name) {
   if (label == "pass_start" || label == "last_entry" || label == "passes") return Share::per_particle;
   if (label == "samples") return Share::same;
   if (label == "zone_moments") return Share::moments;
-  for (const char* summed : {"events", "cycle_hist", "residence_hist", "trunc_hist", "vz_hist", "height_count", "height_vz",
-                             "radius_count", "radius_vz", "conc_count", "impacts", "push_tally"})
-    if (label == summed) return Share::summed;
+  static const char* const summed[] = {"events",    "cycle_hist", "residence_hist", "trunc_hist", "vz_hist",
+                                       "height_count", "height_vz", "radius_count",   "radius_vz",  "conc_count",
+                                       "impacts",   "push_tally"};
+  for (const char* a : summed)
+    if (label == a) return Share::summed;
   // a new accumulator must say how ranks share it, not be guessed
   throw IoError("checkpoint: " + name + " is not known to rank_checkpoint.hpp's share_of");
 }

@@ -67,9 +67,17 @@ inline void sum_over_ranks(const Communicator& comm, const ZoneSeries& series) {
 template <class Mem>
 void sum_over_ranks(const Communicator& comm, const RunStatistics<Mem>& st) {
   if (comm.size() == 1) return;
-  for (const auto& v : {st.events, st.cycle_hist, st.residence_hist, st.trunc_hist}) sum_over_ranks(comm, v);
-  for (const auto& v : {st.vz_hist, st.height_count, st.height_vz, st.radius_count, st.radius_vz, st.conc_count})
-    sum_over_ranks(comm, v);
+  // one call each: nvcc's front end (CUDA 13) does not take a range-for over a braced list of Views here
+  sum_over_ranks(comm, st.events);
+  sum_over_ranks(comm, st.cycle_hist);
+  sum_over_ranks(comm, st.residence_hist);
+  sum_over_ranks(comm, st.trunc_hist);
+  sum_over_ranks(comm, st.vz_hist);
+  sum_over_ranks(comm, st.height_count);
+  sum_over_ranks(comm, st.height_vz);
+  sum_over_ranks(comm, st.radius_count);
+  sum_over_ranks(comm, st.radius_vz);
+  sum_over_ranks(comm, st.conc_count);
   sum_over_ranks(comm, st.impacts.data);
   sum_over_ranks(comm, st.push_tally);
   sum_zone_moments(comm, st.zone_moments);
