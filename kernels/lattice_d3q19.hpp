@@ -276,20 +276,29 @@ struct LatticeBulkBlock {
 // loop the compiler can vectorise across cells), scatter each q — because 19 + 19 + 4
 // interleaved streams per cell overwhelm the CPU's prefetchers (measured ~4 MLUPS, latency
 // bound, with one cell per item). On a GPU B = 1 and this is the plain one-cell kernel.
+// `shift`: a local cell index plus shift is the cell's index in the whole lattice (a slab of it,
+// lattice_slab.hpp; 0 otherwise). Blocks start where the whole lattice's do, so that a cell of an
+// interior block keeps its place in it. Near a slab's border the computed span differs from the
+// whole lattice's (the halo cells are not computed), so a cell may take the vector path in one and
+// the scalar remainder in the other: a slab's bits equal the whole lattice's because both paths
+// compute the same IEEE operations in the same order (no reassociation: no -ffast-math; GCC fuses
+// multiply-adds, where the target has them, alike in both). The same holds the thread count's
+// chunks to the same bits. tests/test_lattice_slabs.cpp checks it in the default build.
 template <class Real, bool Force, bool Smag, class Op, class Exec, class Mem>
 void stream_collide_bulk(const Exec& exec, const LatticeDims& dims, const Kokkos::View<const std::uint8_t*, Mem>& flags,
                          const PopulationView<Real, Mem>& fsrc, const PopulationView<Real, Mem>& fdst,
                          const Kokkos::View<Real*, Mem>& rho, const CellVectorView<Real, Mem>& u,
-                         const CellVectorView<Real, Mem>& force, const TrtParams<Real>& p) {
+                         const CellVectorView<Real, Mem>& force, const TrtParams<Real>& p, std::int64_t shift = 0) {
   static_assert(Kokkos::SpaceAccessibility<Exec, Mem>::accessible, "lattice views must be accessible from Exec");
   constexpr int B = LatticeBulkBlock<Exec>::value;
   LatticePullOffsets offs;   // precomputed pull offsets
   for (int q = 0; q < d3q19::Q; ++q) offs.v[q] = dims.offset(q);
   if (dims.nx < 3 || dims.ny < 3 || dims.nz < 3) return;   // no bulk cell possible
   const int lo = dims.index(1, 1, 1), hi = dims.index(dims.nx - 2, dims.ny - 2, dims.nz - 2) + 1;
-  const int nblock = (hi - lo + B - 1) / B;
+  const int first = lo - int(((shift % B) + B) % B);   // the block start at or below lo
+  const int nblock = (hi - first + B - 1) / B;
   auto kernel = KOKKOS_LAMBDA(const int blk) {
-    const int c0 = lo + blk * B;
+    const int c0 = first + blk * B;
     const int len = kmath::min(B, hi - c0);
     Real buf[d3q19::Q][B];
     Real rb[B], uxb[B], uyb[B], uzb[B];
@@ -297,7 +306,7 @@ void stream_collide_bulk(const Exec& exec, const LatticeDims& dims, const Kokkos
     // contiguous), so every store loop stays unit-stride; other cells are left untouched.
     int run_start[B / 2 + 1], run_len[B / 2 + 1];
     int nrun = 0;
-    for (int l = 0; l < len;) {
+    for (int l = kmath::max(0, lo - c0); l < len;) {
       while (l < len && flags(c0 + l) != lattice_bulk) ++l;
       const int st = l;
       while (l < len && flags(c0 + l) == lattice_bulk) ++l;
@@ -306,8 +315,8 @@ void stream_collide_bulk(const Exec& exec, const LatticeDims& dims, const Kokkos
     if (nrun == 0) return;
     const int l0 = run_start[0], l1 = run_start[nrun - 1] + run_len[nrun - 1];   // span computed
     for (int q = 0; q < d3q19::Q; ++q) {
-      const Real* s = &fsrc(c0 - offs.v[q], q);
-      for (int l = l0; l < l1; ++l) buf[q][l] = s[l];
+      const Real* s = &fsrc(c0 + l0 - offs.v[q], q);   // (formed inside the lattice: c0 may lie below lo)
+      for (int l = l0; l < l1; ++l) buf[q][l] = s[l - l0];
     }
     SPOUTFLOW_SIMD
     for (int l = l0; l < l1; ++l) {
@@ -321,9 +330,9 @@ void stream_collide_bulk(const Exec& exec, const LatticeDims& dims, const Kokkos
       for (int q = 0; q < d3q19::Q; ++q) buf[q][l] = f[q];
     }
     for (int q = 0; q < d3q19::Q; ++q) {
-      Real* d = &fdst(c0, q);
+      Real* d = &fdst(c0 + l0, q);
       for (int r = 0; r < nrun; ++r)
-        for (int l = run_start[r]; l < run_start[r] + run_len[r]; ++l) d[l] = buf[q][l];
+        for (int l = run_start[r]; l < run_start[r] + run_len[r]; ++l) d[l - l0] = buf[q][l];
     }
     for (int r = 0; r < nrun; ++r)
       for (int l = run_start[r]; l < run_start[r] + run_len[r]; ++l) {

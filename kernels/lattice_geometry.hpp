@@ -40,6 +40,9 @@
 // f* are the post-collision populations of the previous step (array A); everything is read from
 // A and written to B, so the pass is race-free and thread-count independent.
 // A lattice face that is not periodic and not closed by the SDF acts as a halfway no-slip wall.
+// On a slab of the lattice (lattice_slab.hpp) every owned cell is built exactly as in the whole
+// lattice (its centre, classification and links from global plane numbers); the halo planes get
+// flags only and are never computed.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -48,6 +51,7 @@
 #include <vector>
 
 #include "lattice_d3q19.hpp"
+#include "lattice_slab.hpp"
 #include "lattice_units.hpp"
 #include "spout_bed.hpp"
 
@@ -117,7 +121,8 @@ struct LatticeGeometry {
   Kokkos::View<Real**, Kokkos::LayoutLeft, Mem> bnd_q;             // wall fraction q_w (0: fluid link)
   Kokkos::View<Real**, Kokkos::LayoutLeft, Mem> bnd_uw;            // c_q . u_wall, lattice units (inlet)
   int n_boundary = 0;
-  long long n_fluid = 0, n_links[4] = {0, 0, 0, 0};                // links per LinkKind
+  long long n_fluid = 0, n_links[4] = {0, 0, 0, 0};                // owned cells': links per LinkKind
+  LatticeSlab slab;                                                // the planes held (whole: all)
   LatticeInletFlows inflow;
   // Bytes of the boundary arrays (for the memory estimate).
   double link_bytes() const { return double(n_boundary) * (4.0 + d3q19::Q * (4.0 + 1.0 + 2.0 * sizeof(Real))); }
@@ -156,17 +161,20 @@ KOKKOS_INLINE_FUNCTION bool trace_link(const Sdf& sdf, const Vec3<double>& x, co
 
 // The inlet links' c_q . u_w (lattice units) into uw, and the flows (see LatticeInlet): first the
 // discrete areas a = sum of 6 w_q c_qz dx^2 per inlet (nozzle: nozzle(b, q) = 1), then the
-// velocity scale nominal / a, then the flow delivered by the values as stored (Real). Serial in
-// link order, so the sums are the same on any thread count.
+// velocity scale nominal / a, then the flow delivered by the values as stored (Real). The areas
+// are counted in exact units of dx^2 / 6 (6 w_q = 1/3 on an axis link, 1/6 on a diagonal), so
+// that the slabs' counts, summed by `reduce`, give the one-domain areas to the bit.
 template <class KindView, class NozView, class UwView>
 LatticeInletFlows set_inlet_velocities(const LatticeInlet& in, double dx, double vel_to_lattice, const KindView& kind,
-                                       const NozView& nozzle, const UwView& uw) {
+                                       const NozView& nozzle, const UwView& uw, const SlabReduce& reduce = {}) {
   using Real = typename UwView::value_type;
   const int nb = int(kind.extent(0));
-  double area[2] = {0.0, 0.0};   // distributor, nozzle
+  std::int64_t units[2] = {0, 0};   // distributor, nozzle: area in dx^2 / 6
   for (int b = 0; b < nb; ++b)
     for (int q = 1; q < d3q19::Q; ++q)
-      if (kind(b, q) == link_inlet) area[nozzle(b, q)] += 6.0 * d3q19::w<double>(q) * d3q19::cz(q) * dx * dx;
+      if (kind(b, q) == link_inlet) units[nozzle(b, q)] += d3q19::cz(q) * (q <= 6 ? 2 : 1);
+  reduce.sum_in_place(units, 2);
+  const double area[2] = {double(units[0]) * dx * dx / 6.0, double(units[1]) * dx * dx / 6.0};
   LatticeInletFlows f;
   const double pi = 3.14159265358979323846, rn = in.nozzle_radius, Rd = in.distributor_radius;
   const double u[2] = {in.fluidizing_velocity, in.nozzle_velocity};
@@ -184,46 +192,59 @@ LatticeInletFlows set_inlet_velocities(const LatticeInlet& in, double dx, double
     f.distributor_specified = u[0] * nominal[0];
     f.nozzle_specified = u[1] * nominal[1];
   }
-  double delivered[2] = {0.0, 0.0};
+  // Every link of an inlet stores c_qz times the same Real, so the delivered flow is that value
+  // times the inlet's area.
+  double uw_of[2];
+  for (int n = 0; n < 2; ++n) uw_of[n] = double(Real(u[n] * scale[n] * vel_to_lattice));
   for (int b = 0; b < nb; ++b)
     for (int q = 1; q < d3q19::Q; ++q) {
       if (kind(b, q) != link_inlet) continue;
       const int n = nozzle(b, q);
       uw(b, q) = Real(d3q19::cz(q) * u[n] * scale[n] * vel_to_lattice);
-      delivered[n] += 6.0 * d3q19::w<double>(q) * double(uw(b, q)) / vel_to_lattice * dx * dx;
     }
-  f.distributor_delivered = delivered[0];
-  f.nozzle_delivered = delivered[1];
+  f.distributor_delivered = uw_of[0] / vel_to_lattice * area[0];
+  f.nozzle_delivered = uw_of[1] / vel_to_lattice * area[1];
   f.distributor_scale = scale[0];
   f.nozzle_scale = scale[1];
   return f;
 }
 }  // namespace lattice_detail
 
-// Builds flags and links on the host (Kokkos host space, parallel, deterministic) and copies
-// them to Mem. `vel_to_lattice` = dt/dx (LatticeUnits::velocity_to_lattice()).
+// Builds flags and links of one slab of the box's z planes (lattice_slab.hpp) on the host (Kokkos
+// host space, parallel, deterministic) and copies them to Mem; `reduce` sums the inlet areas
+// over the slabs (every slab must call it: it is collective on several ranks).
 template <class Real, class Mem = Kokkos::DefaultExecutionSpace::memory_space, class Sdf>
-LatticeGeometry<Real, Mem> build_lattice_geometry(const Sdf& sdf, const LatticeBox& box, const LatticeInlet& inlet,
-                                                  double vel_to_lattice, const LatticeWallKinds& kinds = {}) {
+LatticeGeometry<Real, Mem> build_lattice_slab(const Sdf& sdf, const LatticeBox& box, const LatticeInlet& inlet,
+                                              double vel_to_lattice, const LatticeSlab& slab, const SlabReduce& reduce,
+                                              const LatticeWallKinds& kinds = {}) {
   using Host = Kokkos::DefaultHostExecutionSpace;
   using HMem = Kokkos::HostSpace;
   for (int a = 0; a < 3; ++a)
     if (box.n[a] < 1) throw LatticeSetupError("lattice setup: lattice dimension " + std::to_string(box.n[a]) + " must be >= 1");
   if ((double)box.n[0] * box.n[1] * box.n[2] >= 2147483647.0)
     throw LatticeSetupError("lattice setup: more than 2^31 - 1 cells; coarsen the lattice");
+  if (slab.nz != box.n[2] || slab.periodic != box.periodic[2])
+    throw LatticeSetupError("lattice setup: a slab of " + std::to_string(slab.nz) + " planes for a box of " +
+                            std::to_string(box.n[2]));
   LatticeGeometry<Real, Mem> g;
-  g.dims = {box.n[0], box.n[1], box.n[2]};
+  g.dims = {box.n[0], box.n[1], slab.local_nz()};
   g.dx = box.dx;
   for (int a = 0; a < 3; ++a) { g.origin[a] = box.origin[a]; g.periodic[a] = box.periodic[a]; }
+  g.origin[2] = box.origin[2] + (slab.first - slab.halo_lo) * box.dx;
+  g.slab = slab;
   const LatticeDims dims = g.dims;
   const int ncell = int(dims.ncell());
   const double dx = box.dx, ox = box.origin[0], oy = box.origin[1], oz = box.origin[2];
   const bool px = box.periodic[0], py = box.periodic[1], pz = box.periodic[2];
+  const LatticeSlab sl = slab;
+  const int plane = dims.nx * dims.ny;
+  const int own_lo = int(sl.owned_begin(plane)), own_hi = int(sl.owned_end(plane));
 
   Kokkos::View<double*, HMem> phi("spoutflow::lattice::phi", ncell);
   Kokkos::View<std::uint8_t*, HMem> hflags("spoutflow::lattice::flags", ncell);
+  // Centres from the global plane number, so a slab's cells are the whole lattice's to the bit.
   auto centre = [=](int c) {
-    const int i = c % dims.nx, j = (c / dims.nx) % dims.ny, k = c / (dims.nx * dims.ny);
+    const int i = c % dims.nx, j = (c / dims.nx) % dims.ny, k = sl.global_plane(c / plane);
     return Vec3<double>{ox + (i + 0.5) * dx, oy + (j + 0.5) * dx, oz + (k + 0.5) * dx};
   };
   auto k_phi = [=](const int c) {
@@ -232,9 +253,11 @@ LatticeGeometry<Real, Mem> build_lattice_geometry(const Sdf& sdf, const LatticeB
   };
   Kokkos::parallel_for("spoutflow::lattice::geometry_phi", Kokkos::RangePolicy<Host>(0, ncell), k_phi);
 
-  // Source of f_q at (i, j, k): -1 when outside a non-periodic face; `seam` when wrapped.
+  // Source of f_q at local (i, j, k): -1 when outside a non-periodic face; `seam` when wrapped.
+  // z is judged on the global planes; the source is then the local plane next to k, which a
+  // slab holds for every owned cell (its halo), or, on the whole lattice, the wrapped plane.
   auto source = [=](int i, int j, int k, int q, bool& seam) {
-    int a = i - d3q19::cx(q), b = j - d3q19::cy(q), c = k - d3q19::cz(q);
+    int a = i - d3q19::cx(q), b = j - d3q19::cy(q);
     seam = false;
     auto wrap = [&](int& v, int n, bool per) {
       if (v >= 0 && v < n) return true;
@@ -243,13 +266,21 @@ LatticeGeometry<Real, Mem> build_lattice_geometry(const Sdf& sdf, const LatticeB
       seam = true;
       return true;
     };
-    if (!wrap(a, dims.nx, px) || !wrap(b, dims.ny, py) || !wrap(c, dims.nz, pz)) return -1;
+    if (!wrap(a, dims.nx, px) || !wrap(b, dims.ny, py)) return -1;
+    const int kg = sl.global_plane(k) - d3q19::cz(q);
+    if (kg < 0 || kg >= sl.nz) {
+      if (!pz) return -1;
+      seam = true;
+    }
+    int c = k - d3q19::cz(q);
+    if (!sl.split()) c = (c + dims.nz) % dims.nz;
+    else if (c < 0 || c >= dims.nz) return -1;   // beyond a halo: asked by halo cells only
     return dims.index(a, b, c);
   };
-  // Pass 2: bulk or boundary. A cell is bulk when every link leads to a fluid cell, without a
-  // seam, and phi(x) exceeds the longest link (no wall crossing possible).
+  // Pass 2 (owned cells): bulk or boundary. A cell is bulk when every link leads to a fluid cell,
+  // without a seam, and phi(x) exceeds the longest link (no wall crossing possible).
   auto k_class = [=](const int c) {
-    if (hflags(c) == lattice_solid) return;
+    if (hflags(c) == lattice_solid || c < own_lo || c >= own_hi) return;
     const int i = c % dims.nx, j = (c / dims.nx) % dims.ny, k = c / (dims.nx * dims.ny);
     bool bulk = true;
     for (int q = 1; q < d3q19::Q; ++q) {
@@ -268,7 +299,7 @@ LatticeGeometry<Real, Mem> build_lattice_geometry(const Sdf& sdf, const LatticeB
   // Compact the boundary cells in cell order (serial: cheap, and the order is fixed).
   std::vector<int> bcells;
   long long nfluid = 0;
-  for (int c = 0; c < ncell; ++c) {
+  for (int c = own_lo; c < own_hi; ++c) {
     if (hflags(c) != lattice_solid) ++nfluid;
     if (hflags(c) == lattice_boundary) bcells.push_back(c);
   }
@@ -324,7 +355,7 @@ LatticeGeometry<Real, Mem> build_lattice_geometry(const Sdf& sdf, const LatticeB
   Kokkos::parallel_for("spoutflow::lattice::geometry_links", Kokkos::RangePolicy<Host>(0, nb), k_links);
   for (int b = 0; b < nb; ++b)
     for (int q = 1; q < d3q19::Q; ++q) ++g.n_links[hkind(b, q)];
-  g.inflow = lattice_detail::set_inlet_velocities(inlet, dx, vel_to_lattice, hkind, hnoz, huw);
+  g.inflow = lattice_detail::set_inlet_velocities(inlet, dx, vel_to_lattice, hkind, hnoz, huw, reduce);
 
   g.flags = Kokkos::View<std::uint8_t*, Mem>("spoutflow::lattice::flags", ncell);
   g.bnd_cell = Kokkos::View<int*, Mem>("spoutflow::lattice::bnd_cell", nb);
@@ -339,6 +370,15 @@ LatticeGeometry<Real, Mem> build_lattice_geometry(const Sdf& sdf, const LatticeB
   Kokkos::deep_copy(g.bnd_q, hq);
   Kokkos::deep_copy(g.bnd_uw, huw);
   return g;
+}
+
+// The whole lattice of a box (build_lattice_slab with one slab). `vel_to_lattice` = dt/dx
+// (LatticeUnits::velocity_to_lattice()).
+template <class Real, class Mem = Kokkos::DefaultExecutionSpace::memory_space, class Sdf>
+LatticeGeometry<Real, Mem> build_lattice_geometry(const Sdf& sdf, const LatticeBox& box, const LatticeInlet& inlet,
+                                                  double vel_to_lattice, const LatticeWallKinds& kinds = {}) {
+  return build_lattice_slab<Real, Mem>(sdf, box, inlet, vel_to_lattice, LatticeSlab::whole(box.n[2], box.periodic[2]),
+                                       SlabReduce{}, kinds);
 }
 
 // Stream + bounce-back + collide for the boundary cells (see the header comment).

@@ -10,15 +10,21 @@
 //   u_avg (ncell,3) time-averaged velocity from average()
 // A restart needs f, steps() and the options; rho and u are recomputed by the next step except
 // the outlet's u, which is read from u: save u too for a bit-identical restart.
+// On a slab of the lattice (geom.slab split, lattice_slab.hpp) the arrays are the slab's, with
+// its halo planes; the owner sets the halo exchange (run before every step) and the reduction
+// over slabs (the field check and the steady residual), so the solver itself stays MPI-free.
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <utility>
 
 #include "lattice_d3q19.hpp"
 #include "lattice_geometry.hpp"
 #include "lattice_regularized.hpp"
+#include "lattice_slab.hpp"
 #include "lattice_units.hpp"
 
 namespace spoutflow {
@@ -58,6 +64,8 @@ class LatticeSolver {
   LatticeSolver(const LatticeGeometry<Real, memory_space>& g, const LatticeUnits& units, const LatticeOptions& opt = {},
                 const Exec& exec = Exec())
       : geom(g), units_(units), opt_(opt), exec_(exec) {
+    // A geometry not built by build_lattice_slab (its default slab is one plane) is the whole lattice.
+    if (geom.slab.local_nz() != g.dims.nz) geom.slab = LatticeSlab::whole(g.dims.nz, g.periodic[2]);
     const int n = int(g.dims.ncell());
     f = Pop("spoutflow::lattice::f", n, d3q19::Q);
     f_next = Pop("spoutflow::lattice::f_next", n, d3q19::Q);
@@ -103,6 +111,11 @@ class LatticeSolver {
     set_equilibrium();
   }
 
+  // A slab's halo exchange (fills the halo planes of the given populations from the neighbours)
+  // and its reduction over the slabs; unset on the whole lattice.
+  void set_halo_exchange(std::function<void(const Pop&)> exchange) { halo_exchange_ = std::move(exchange); }
+  void set_slab_reduce(const SlabReduce& reduce) { reduce_ = reduce; }
+
   // Forcing on: the step reads `force` (lattice force density, see LatticeForceDeposit).
   void set_forcing(bool on) { forcing_ = on; }
   bool forcing() const { return forcing_; }
@@ -113,6 +126,7 @@ class LatticeSolver {
                             ? Real(std::fmin(1.0, double(steps_ + 1) / double(opt_.inlet_ramp_steps)))
                             : Real(1);
       const Real rout = Real(opt_.outlet_density);
+      if (halo_exchange_) halo_exchange_(f);
       if (opt_.collision == LatticeCollision::regularized) launch_any<CollisionRegularized>(ramp, rout);
       else launch_any<CollisionTrt>(ramp, rout);
       std::swap(f, f_next);
@@ -178,12 +192,24 @@ class LatticeSolver {
     exec_.fence();
   }
 
+  // The field check over the owned cells of every slab (the same verdict on every slab).
   LatticeFieldStats check() const {
     const Kokkos::View<const std::uint8_t*, memory_space> fl = geom.flags;
-    return check_lattice_field<Real>(exec_, fl, rho, u, steps_, opt_.limits);
+    LatticeFieldStats st = lattice_field_stats<Real>(exec_, fl, rho, u, owned_begin(), owned_end());
+    double m[2] = {st.max_mach, st.max_density_deviation};
+    std::int64_t bad = st.nonfinite;
+    reduce_.max_in_place(m, 2);
+    reduce_.sum_in_place(&bad, 1);
+    st.max_mach = m[0];
+    st.max_density_deviation = m[1];
+    st.nonfinite = bad;
+    return check_lattice_field(st, steps_, opt_.limits);
   }
+  // The owned cells (all but a slab's halo planes).
+  int owned_begin() const { return int(geom.slab.owned_begin(std::int64_t(geom.dims.nx) * geom.dims.ny)); }
+  int owned_end() const { return int(geom.slab.owned_end(std::int64_t(geom.dims.nx) * geom.dims.ny)); }
 
-  // max|u - prev| / max|u| over the fluid cells.
+  // max|u - prev| / max|u| over the fluid cells (of every slab).
   double relative_change(const Vec& prev) const {
     const auto fl = geom.flags;
     const auto uu = u;
@@ -202,12 +228,14 @@ class LatticeSolver {
         if (v > m) m = v;
       }
     };
-    const int n = int(u.extent(0));
-    Kokkos::parallel_reduce("spoutflow::lattice::residual_du", Kokkos::RangePolicy<Exec>(exec_, 0, n), kd,
+    const int lo = owned_begin(), hi = owned_end();
+    Kokkos::parallel_reduce("spoutflow::lattice::residual_du", Kokkos::RangePolicy<Exec>(exec_, lo, hi), kd,
                             Kokkos::Max<double>(dmax));
-    Kokkos::parallel_reduce("spoutflow::lattice::residual_u", Kokkos::RangePolicy<Exec>(exec_, 0, n), ku,
+    Kokkos::parallel_reduce("spoutflow::lattice::residual_u", Kokkos::RangePolicy<Exec>(exec_, lo, hi), ku,
                             Kokkos::Max<double>(umax));
-    return umax > 0 ? dmax / umax : dmax;
+    double m[2] = {dmax, umax};
+    reduce_.max_in_place(m, 2);
+    return m[1] > 0 ? m[0] / m[1] : m[0];
   }
 
   // Host copies (lattice units).
@@ -238,7 +266,8 @@ class LatticeSolver {
   template <class Op, bool Force, bool Smag>
   void launch(Real ramp, Real rho_out) {
     const Kokkos::View<const std::uint8_t*, memory_space> fl = geom.flags;
-    stream_collide_bulk<Real, Force, Smag, Op>(exec_, geom.dims, fl, f, f_next, rho, u, force, params_);
+    stream_collide_bulk<Real, Force, Smag, Op>(exec_, geom.dims, fl, f, f_next, rho, u, force, params_,
+                                               geom.slab.global_shift(std::int64_t(geom.dims.nx) * geom.dims.ny));
     stream_collide_boundary<Real, Force, Smag, Op>(exec_, geom, f, f_next, rho, u, force, params_,
                                                    opt_.interpolated_bounce_back, ramp, rho_out);
   }
@@ -259,6 +288,8 @@ class LatticeSolver {
   TrtParams<Real> params_;
   bool forcing_ = false;
   long long steps_ = 0;
+  std::function<void(const Pop&)> halo_exchange_;
+  SlabReduce reduce_;
   long long average_samples_ = 0;
 };
 

@@ -160,8 +160,8 @@ struct LatticeFieldStats {
 template <class Real, class Exec, class Mem>
 LatticeFieldStats lattice_field_stats(const Exec& exec, const Kokkos::View<const std::uint8_t*, Mem>& flags,
                                       const Kokkos::View<Real*, Mem>& rho,
-                                      const Kokkos::View<Real**, Kokkos::LayoutLeft, Mem>& u) {
-  const int n = int(flags.extent(0));
+                                      const Kokkos::View<Real**, Kokkos::LayoutLeft, Mem>& u, int lo = 0, int hi = -1) {
+  const int n = hi < 0 ? int(flags.extent(0)) : hi;   // cells lo .. n - 1
   double umax = 0.0, dmax = 0.0;   // max reductions: order-independent, deterministic
   long long bad = 0;
   auto k_u = KOKKOS_LAMBDA(const int c, double& m) {
@@ -169,14 +169,14 @@ LatticeFieldStats lattice_field_stats(const Exec& exec, const Kokkos::View<const
     const double uu = double(u(c, 0)) * u(c, 0) + double(u(c, 1)) * u(c, 1) + double(u(c, 2)) * u(c, 2);
     if (uu > m) m = uu;
   };
-  Kokkos::parallel_reduce("spoutflow::lattice::field_umax", Kokkos::RangePolicy<Exec>(exec, 0, n), k_u,
+  Kokkos::parallel_reduce("spoutflow::lattice::field_umax", Kokkos::RangePolicy<Exec>(exec, lo, n), k_u,
                           Kokkos::Max<double>(umax));
   auto k_r = KOKKOS_LAMBDA(const int c, double& m) {
     if (flags(c) == 0) return;
     const double d = kmath::abs(double(rho(c)) - 1.0);
     if (d > m) m = d;
   };
-  Kokkos::parallel_reduce("spoutflow::lattice::field_drho", Kokkos::RangePolicy<Exec>(exec, 0, n), k_r,
+  Kokkos::parallel_reduce("spoutflow::lattice::field_drho", Kokkos::RangePolicy<Exec>(exec, lo, n), k_r,
                           Kokkos::Max<double>(dmax));
   auto k_nan = KOKKOS_LAMBDA(const int c, long long& cnt) {
     if (flags(c) == 0) return;
@@ -184,7 +184,7 @@ LatticeFieldStats lattice_field_stats(const Exec& exec, const Kokkos::View<const
                     kmath::isfinite(u(c, 2));
     if (!ok) ++cnt;
   };
-  Kokkos::parallel_reduce("spoutflow::lattice::field_nonfinite", Kokkos::RangePolicy<Exec>(exec, 0, n), k_nan, bad);
+  Kokkos::parallel_reduce("spoutflow::lattice::field_nonfinite", Kokkos::RangePolicy<Exec>(exec, lo, n), k_nan, bad);
   LatticeFieldStats s;
   s.max_mach = std::sqrt(umax) / std::sqrt(1.0 / 3.0);
   s.max_density_deviation = dmax;
@@ -192,13 +192,9 @@ LatticeFieldStats lattice_field_stats(const Exec& exec, const Kokkos::View<const
   return s;
 }
 
-// Throws LatticeFieldError naming the step when the field is not finite or breaks a limit.
-template <class Real, class Exec, class Mem>
-LatticeFieldStats check_lattice_field(const Exec& exec, const Kokkos::View<const std::uint8_t*, Mem>& flags,
-                                      const Kokkos::View<Real*, Mem>& rho,
-                                      const Kokkos::View<Real**, Kokkos::LayoutLeft, Mem>& u, long long step,
-                                      const LatticeFieldLimits& lim = {}) {
-  const LatticeFieldStats s = lattice_field_stats<Real>(exec, flags, rho, u);
+// Throws LatticeFieldError naming the step when the field's stats show it not finite or
+// breaking a limit; returns them otherwise.
+inline LatticeFieldStats check_lattice_field(const LatticeFieldStats& s, long long step, const LatticeFieldLimits& lim) {
   std::ostringstream m;
   if (s.nonfinite > 0) {
     m << "lattice field at step " << step << ": " << s.nonfinite << " cells with a non-finite density or velocity "
@@ -213,6 +209,13 @@ LatticeFieldStats check_lattice_field(const Exec& exec, const Kokkos::View<const
     return s;
   }
   throw LatticeFieldError(m.str());
+}
+template <class Real, class Exec, class Mem>
+LatticeFieldStats check_lattice_field(const Exec& exec, const Kokkos::View<const std::uint8_t*, Mem>& flags,
+                                      const Kokkos::View<Real*, Mem>& rho,
+                                      const Kokkos::View<Real**, Kokkos::LayoutLeft, Mem>& u, long long step,
+                                      const LatticeFieldLimits& lim = {}) {
+  return check_lattice_field(lattice_field_stats<Real>(exec, flags, rho, u), step, lim);
 }
 
 }  // namespace spoutflow

@@ -10,6 +10,7 @@
 #include "int_sum_reducer.hpp"
 #include "lattice_d3q19.hpp"
 #include "lattice_geometry.hpp"
+#include "lattice_slab.hpp"
 #include "spout_bed.hpp"
 
 namespace spoutflow {
@@ -22,7 +23,8 @@ template <class Mem>
 struct LatticeZoneMeans {
   Kokkos::View<std::int8_t*, Mem> zone;               // per cell: gas_zone() of its centre
   Kokkos::View<const std::uint8_t*, Mem> flags;       // a solid cell inside a zone's gas counts as u = 0
-  std::array<std::int64_t, num_zones> cells{};        // cells per zone
+  std::array<std::int64_t, num_zones> cells{};        // cells per zone (of every slab)
+  SlabReduce reduce;                                  // a slab's sums over every slab
 
   // Mean u_z over each zone's cells of u (ncell, 3), in u's units. `bound` bounds |u| (values
   // beyond it are clamped; the solver's check() refuses such a field first): the fixed-point
@@ -42,6 +44,7 @@ struct LatticeZoneMeans {
           s.v[z] += to_fixed(v > bound ? bound : (v < -bound ? -bound : v), unit);
         },
         IntArraySum<num_zones, Kokkos::HostSpace>(sum));
+    reduce.sum_in_place(sum.v, num_zones);
     std::array<double, num_zones> mean{};
     for (int z = 0; z < num_zones; ++z) mean[z] = cells[z] > 0 ? double(sum.v[z]) * unit / double(cells[z]) : 0.0;
     return mean;
@@ -49,24 +52,32 @@ struct LatticeZoneMeans {
 };
 
 // The zone map of a lattice over the bed it was built from (cell (i, j, k) has its centre at
-// origin + (i + 0.5, j + 0.5, k + 0.5) dx; index x fastest).
+// origin + (i + 0.5, j + 0.5, k + 0.5) dx; index x fastest). On a slab (`slab`, with `origin` the
+// whole box's and `reduce` its sums over the slabs) k is the global plane and halo cells are in
+// no zone, so that every cell of the whole lattice counts once.
 template <class Mem>
 LatticeZoneMeans<Mem> make_lattice_zone_means(const SpoutBed<double>& bed, const LatticeDims& dims,
                                               const double origin[3], double dx,
-                                              const Kokkos::View<std::uint8_t*, Mem>& flags) {
+                                              const Kokkos::View<std::uint8_t*, Mem>& flags,
+                                              const LatticeSlab* slab = nullptr, const SlabReduce& reduce = {}) {
   LatticeZoneMeans<Mem> m;
   m.zone = Kokkos::View<std::int8_t*, Mem>("spoutflow::lattice::zone_of_cell", std::size_t(dims.ncell()));
   m.flags = flags;
+  m.reduce = reduce;
+  const LatticeSlab sl = slab ? *slab : LatticeSlab::whole(dims.nz);
   auto h = Kokkos::create_mirror_view(m.zone);
   std::size_t c = 0;
   for (int k = 0; k < dims.nz; ++k)
     for (int j = 0; j < dims.ny; ++j)
       for (int i = 0; i < dims.nx; ++i, ++c) {
-        const Vec3<double> p{origin[0] + (i + 0.5) * dx, origin[1] + (j + 0.5) * dx, origin[2] + (k + 0.5) * dx};
-        const int z = gas_zone(bed, p);
+        const bool owned = k >= sl.halo_lo && k < sl.halo_lo + sl.count;
+        const Vec3<double> p{origin[0] + (i + 0.5) * dx, origin[1] + (j + 0.5) * dx,
+                             origin[2] + (sl.global_plane(k) + 0.5) * dx};
+        const int z = owned ? gas_zone(bed, p) : -1;
         h(c) = std::int8_t(z);
         if (z >= 0) ++m.cells[std::size_t(z)];
       }
+  reduce.sum_in_place(m.cells.data(), num_zones);
   Kokkos::deep_copy(m.zone, h);
   return m;
 }

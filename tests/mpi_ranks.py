@@ -4,8 +4,8 @@
   mpi_ranks.py identity CLI MPIEXEC WORK SCENE [RUN ARGS...]
       The run in one process (2 OpenMP threads), then under `mpiexec -n 2` and `-n 3` (one thread
       per rank): every CSV table byte for byte, summary.json value for value (but the keys that
-      are the machine's: wall-clock times, rates, threads, ranks) and every snapshot's datasets
-      must be identical.
+      are the machine's: wall-clock times, rates, threads, ranks), every snapshot's datasets and
+      the gas field's (gas_field.h5: spun up on z slabs over the ranks) must be identical.
   mpi_ranks.py restart CLI MPIEXEC WORK SCENE --time T --half H [RUN ARGS...]
       The run to T in one process, then split at H: the first part on R ranks (its checkpoint at
       the end), the rest restarted from it on R' ranks, for (R, R') = (2, 3), (3, 1), (1, 2): the
@@ -58,21 +58,26 @@ def differences(a, b, path=""):
 
 
 def snapshot_differences(d1, d2):
+    """Datasets that differ between two runs' HDF5 outputs: every snapshot and the gas field (the
+    lattice's spin-up, on z slabs over the ranks)."""
     import h5py
     import numpy as np
     out = []
     snaps = os.path.join(d1, "snapshots")
-    for name in sorted(os.listdir(snaps)) if os.path.isdir(snaps) else []:
-        other = os.path.join(d2, "snapshots", name)
+    files = [os.path.join("snapshots", n) for n in sorted(os.listdir(snaps))] if os.path.isdir(snaps) else []
+    if os.path.exists(os.path.join(d1, "gas_field.h5")):
+        files.append("gas_field.h5")
+    for name in files:
+        other = os.path.join(d2, name)
         if not os.path.exists(other):
-            out.append(f"snapshots/{name}: missing")
+            out.append(f"{name}: missing")
             continue
-        with h5py.File(os.path.join(snaps, name), "r") as f, h5py.File(other, "r") as g:
+        with h5py.File(os.path.join(d1, name), "r") as f, h5py.File(other, "r") as g:
             names = []
             f.visit(lambda n: names.append(n) if isinstance(f[n], h5py.Dataset) else None)
             for n in names:
                 if n not in g or not np.array_equal(f[n][()], g[n][()]):
-                    out.append(f"snapshots/{name}:{n} differs")
+                    out.append(f"{name}:{n} differs")
     return out
 
 

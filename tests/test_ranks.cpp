@@ -50,6 +50,18 @@ TEST_CASE("Without MPI or a launcher the communicator is one rank: sums and gath
   const char text[] = "abc";
   const std::vector<unsigned char> b = c.gather_bytes(text, 3);
   CHECK(std::string(b.begin(), b.end()) == "abc");
+  const std::vector<unsigned char> ab = c.all_gather_bytes(text, 3);
+  CHECK(std::string(ab.begin(), ab.end()) == "abc");
+  double m[2] = {-1.5, 2.0};
+  c.max(m, 2);
+  CHECK((m[0] == -1.5 && m[1] == 2.0));
+  // a neighbour exchange with itself (a periodic lattice on one rank) copies; with none, nothing
+  char got[4] = "---";
+  c.exchange(0, text, 0, got, 3);
+  CHECK(std::string(got) == "abc");
+  char untouched[4] = "---";
+  c.exchange(-1, text, -1, untouched, 3);
+  CHECK(std::string(untouched) == "---");
   const AgreedFailure none = c.agree(0, "");
   CHECK(none.code == 0);
   const AgreedFailure f = c.agree(4, "disk full");

@@ -248,11 +248,16 @@ std::string summary_json(const RunResult& r) {
   o << "  \"scene\": " << quoted(r.scene) << ",\n";
   o << "  \"backend\": " << quoted(r.backend) << ",\n  \"threads\": " << r.threads << ",\n";
   // Ranks and the load balance: the split, not the physics (a run's tables are the same on any ranks).
+  const GasReport& gr = r.gas_report;
   o << "  \"ranks\": {\"count\": " << r.ranks << ", \"particles_min\": " << r.rank_particles_min
-    << ", \"particles_max\": " << r.rank_particles_max << ", \"imbalance\": "
-    << num(r.rank_particles_max > 0 ? double(r.rank_particles_max) * r.ranks / double(r.particles) : 1.0)
+    << ", \"particles_max\": " << r.rank_particles_max << ", \"imbalance\": " << num(r.rank_imbalance)
     << ", \"bytes_sent_per_step\": " << num(r.rank_bytes_per_step)
-    << ", \"collectives_per_step\": " << num(r.rank_collectives_per_step) << "},\n";
+    << ", \"collectives_per_step\": " << num(r.rank_collectives_per_step);
+  if (gr.slab_cells_max > 0)   // the lattice's spin-up on slabs
+    o << ", \"lattice_cells_min\": " << gr.slab_cells_min << ", \"lattice_cells_max\": " << gr.slab_cells_max
+      << ", \"lattice_imbalance\": " << num(double(gr.slab_cells_max) * r.ranks / double(gr.nx * std::int64_t(gr.ny) * gr.nz))
+      << ", \"spinup_bytes_per_lattice_step\": " << num(gr.slab_bytes_per_step);
+  o << "},\n";
   o << "  \"seed\": " << r.seed << ",\n";
   o << "  \"precision\": " << quoted(r.precision) << ",\n  \"integrator\": " << quoted(r.integrator)
     << ",\n  \"drag\": " << quoted(r.drag) << ",\n  \"gas\": " << quoted(r.gas) << ",\n";
@@ -512,9 +517,14 @@ void print_summary(const RunResult& r, std::ostream& os) {
   os << line;
   if (r.ranks > 1) {
     std::snprintf(line, sizeof line, "%d ranks: %lld to %lld particles each (imbalance %.3f), %.3g B sent per step\n", r.ranks,
-                  (long long)r.rank_particles_min, (long long)r.rank_particles_max,
-                  double(r.rank_particles_max) * r.ranks / double(r.particles), r.rank_bytes_per_step);
+                  (long long)r.rank_particles_min, (long long)r.rank_particles_max, r.rank_imbalance, r.rank_bytes_per_step);
     os << line;
+    const GasReport& g = r.gas_report;
+    if (g.slab_cells_max > 0) {
+      std::snprintf(line, sizeof line, "lattice spin-up on %d z slabs: %lld to %lld cells each, %.3g B sent per lattice step\n",
+                    r.ranks, (long long)g.slab_cells_min, (long long)g.slab_cells_max, g.slab_bytes_per_step);
+      os << line;
+    }
   }
   if (r.sort_seconds > 0) {
     std::snprintf(line, sizeof line, "particle sorts by gas cell: %.2f s of the wall time (%.1f %%)\n", r.sort_seconds,

@@ -2,6 +2,8 @@
 // memory of one node), followed by collectives: every rank learns of the failure there and throws
 // it, so that none waits for the others in a collective they will never reach.
 #pragma once
+#include <cstdio>
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -47,6 +49,26 @@ void collectively(const Communicator& ranks, Step&& step) {
   }
   const AgreedFailure f = ranks.agree(code, message);
   if (f.code != 0) throw RankFailure(f.code, (f.rank > 0 ? "rank " + std::to_string(f.rank) + ": " : std::string()) + f.message);
+}
+
+// Runs `step`, whose collectives the other ranks may be inside when this one fails alone (the
+// lattice's slabs: halo exchanges, reductions, gathers). A failure `agreed(e)` says every rank
+// meets together (a check reduced over the ranks first) is rethrown, to be agreed on as usual;
+// any other is printed with its rank and ends every rank now with its exit code.
+template <class Step, class Agreed>
+void inside_collectives(const Communicator& ranks, Step&& step, Agreed&& agreed) {
+  if (ranks.size() == 1) {
+    step();
+    return;
+  }
+  try {
+    step();
+  } catch (const std::exception& e) {
+    if (agreed(e)) throw;
+    std::fprintf(stderr, "spoutflow: rank %d: %s\n", ranks.rank(), e.what());
+    std::fflush(stderr);
+    ranks.abort(exit_code_of(e));
+  }
 }
 
 }  // namespace spoutflow

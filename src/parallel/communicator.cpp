@@ -81,6 +81,13 @@ std::vector<std::int64_t> Communicator::all_gather(const std::int64_t* v, std::s
 }
 
 std::vector<unsigned char> Communicator::gather_bytes(const void* data, std::size_t bytes) const {
+  return gather_rounds(data, bytes, false);
+}
+std::vector<unsigned char> Communicator::all_gather_bytes(const void* data, std::size_t bytes) const {
+  return gather_rounds(data, bytes, true);
+}
+
+std::vector<unsigned char> Communicator::gather_rounds(const void* data, std::size_t bytes, bool to_all) const {
   std::vector<unsigned char> out;
 #ifdef SPOUTFLOW_HAVE_MPI
   if (mpi_ && size_ > 1) {
@@ -96,7 +103,8 @@ std::vector<unsigned char> Communicator::gather_bytes(const void* data, std::siz
       total += sizes[r];
       rounds = std::max(rounds, (sizes[r] + per - 1) / per);
     }
-    if (root()) out.resize(std::size_t(total));
+    const bool receives = to_all || root();
+    if (receives) out.resize(std::size_t(total));
     const auto* src = static_cast<const unsigned char*>(data);
     std::vector<unsigned char> piece;
     std::vector<int> counts(sizes.size()), offsets(sizes.size());
@@ -108,27 +116,56 @@ std::vector<unsigned char> Communicator::gather_bytes(const void* data, std::siz
         offsets[r] = room;
         room += counts[r];
       }
-      if (root()) piece.resize(std::size_t(room));
-      MPI_Gatherv(src + std::min(mine, k * per), part(mine), MPI_BYTE, piece.data(), counts.data(), offsets.data(),
-                  MPI_BYTE, 0, MPI_COMM_WORLD);
+      if (receives) piece.resize(std::size_t(room));
+      if (to_all)
+        MPI_Allgatherv(src + std::min(mine, k * per), part(mine), MPI_BYTE, piece.data(), counts.data(), offsets.data(),
+                       MPI_BYTE, MPI_COMM_WORLD);
+      else
+        MPI_Gatherv(src + std::min(mine, k * per), part(mine), MPI_BYTE, piece.data(), counts.data(), offsets.data(),
+                    MPI_BYTE, 0, MPI_COMM_WORLD);
       ++collectives_;
-      if (root())
+      if (receives)
         for (std::size_t r = 0; r < sizes.size(); ++r)
           std::memcpy(out.data() + at[r] + k * per, piece.data() + offsets[r], std::size_t(counts[r]));
     }
     bytes_sent_ += mine;
     return out;
   }
+#else
+  (void)to_all;
 #endif
   const auto* p = static_cast<const unsigned char*>(data);
   out.assign(p, p + bytes);
   return out;
 }
 
-void Communicator::barrier() const {
+void Communicator::max(double* v, std::size_t n) const {
 #ifdef SPOUTFLOW_HAVE_MPI
-  if (mpi_ && size_ > 1) MPI_Barrier(MPI_COMM_WORLD);
+  if (!mpi_ || size_ == 1 || n == 0) return;
+  MPI_Allreduce(MPI_IN_PLACE, v, mpi_count(n, "a max"), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  ++collectives_;
+  bytes_sent_ += std::int64_t(n * sizeof(double));
+#else
+  (void)v;
+  (void)n;
 #endif
+}
+
+void Communicator::exchange(int to, const void* send, int from, void* recv, std::size_t bytes) const {
+#ifdef SPOUTFLOW_HAVE_MPI
+  if (mpi_ && size_ > 1) {
+    const int count = mpi_count(bytes, "a neighbour exchange");
+    MPI_Sendrecv(send, count, MPI_BYTE, to < 0 ? MPI_PROC_NULL : to, 7, recv, count, MPI_BYTE,
+                 from < 0 ? MPI_PROC_NULL : from, 7, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (to >= 0) {
+      ++messages_;
+      bytes_sent_ += std::int64_t(bytes);
+    }
+    return;
+  }
+#endif
+  // One rank: its own neighbour (a periodic axis on one rank) or none.
+  if (to == rank_ && from == rank_) std::memcpy(recv, send, bytes);
 }
 
 AgreedFailure Communicator::agree(int code, const std::string& message) const {

@@ -46,26 +46,33 @@ class Communicator {
   std::int64_t max(std::int64_t v) const;
   // Every rank's n values, rank after rank (n the same on every rank), on every rank.
   std::vector<std::int64_t> all_gather(const std::int64_t* v, std::size_t n) const;
+  void max(double* v, std::size_t n) const;   // in place, on every rank: v[k] = the max over ranks
   // Rank 0 gets every rank's bytes, rank after rank (counts may differ); the others get nothing.
   std::vector<unsigned char> gather_bytes(const void* data, std::size_t bytes) const;
-  void barrier() const;
+  // The same on every rank.
+  std::vector<unsigned char> all_gather_bytes(const void* data, std::size_t bytes) const;
+  // Point to point: sends `bytes` to rank `to` while receiving as many from rank `from` (-1: no
+  // such neighbour); every rank of a neighbour exchange calls it in the same order.
+  void exchange(int to, const void* send, int from, void* recv, std::size_t bytes) const;
 
   // Collective: each rank gives its failure (code 0: none); every rank returns the same result.
   AgreedFailure agree(int code, const std::string& message) const;
   // Ends every rank now with `code` (a failure met where the others may be inside a collective).
   [[noreturn]] void abort(int code) const;
 
-  // Bytes this rank has sent through the collectives above, and how many collectives it took part
-  // in (the scaling model's counts: perf/scaling.py).
+  // Bytes this rank has sent through the calls above, how many collectives it took part in and
+  // how many point-to-point messages it sent (the scaling model's counts: perf/scaling.py).
   std::int64_t bytes_sent() const { return bytes_sent_; }
   std::int64_t collectives() const { return collectives_; }
+  std::int64_t messages() const { return messages_; }
 
  private:
   friend class MpiSession;
   int rank_ = 0, size_ = 1, node_rank_ = 0, node_size_ = 1;
-  mutable std::int64_t bytes_sent_ = 0, collectives_ = 0;
+  mutable std::int64_t bytes_sent_ = 0, collectives_ = 0, messages_ = 0;
   bool mpi_ = false;
   void* node_comm_ = nullptr;   // MPI_Comm of this node's ranks (opaque here: mpi.h stays in the .cpp)
+  std::vector<unsigned char> gather_rounds(const void* data, std::size_t bytes, bool to_all) const;
 };
 
 // The MPI lifetime of a process (before Kokkos, after it in reverse): MPI_Init_thread (funneled: only

@@ -49,14 +49,6 @@ inline Share share_of(const std::string& name) {
   throw IoError("checkpoint: " + name + " is not known to rank_checkpoint.hpp's share_of");
 }
 
-// Sums series rows (zser::fields per row) over ranks, but their sample-instant column.
-inline void sum_series_rows(const Communicator& ranks, std::int64_t* rows, std::size_t n) {
-  std::vector<std::int64_t> v(rows, rows + n);
-  ranks.sum(v.data(), n);
-  for (std::size_t k = 0; k < n; ++k)
-    if (k % zser::fields != std::size_t(zser::samples)) rows[k] = v[k];
-}
-
 }  // namespace rank_checkpoint_detail
 
 class RankCheckpointWriter {
@@ -117,7 +109,7 @@ class RankCheckpointWriter {
     if constexpr (std::is_same_v<T, std::int64_t>) {
       if (rank_checkpoint_detail::share_of(name) == rank_checkpoint_detail::Share::series) {
         std::vector<std::int64_t> rows(data, data + n);
-        rank_checkpoint_detail::sum_series_rows(ranks_, rows.data(), n);
+        sum_series_rows(ranks_, rows.data(), n);
         root([&] { out_->io_array(name, rows.data(), n); });
         return;
       }

@@ -53,13 +53,17 @@ void sum_zone_moments(const Communicator& comm, const HostView& m) {
 }
 
 // The time series: every column but the sample instants is a sum over particles.
+// Series rows (zser::fields values each, row after row) summed in place over the ranks, but their
+// sample-instant column (every rank samples the same instants).
+inline void sum_series_rows(const Communicator& comm, std::int64_t* rows, std::size_t n) {
+  if (comm.size() == 1 || n == 0) return;
+  std::vector<std::int64_t> v(rows, rows + n);
+  comm.sum(v.data(), n);
+  for (std::size_t k = 0; k < n; ++k)
+    if (k % zser::fields != std::size_t(zser::samples)) rows[k] = v[k];
+}
 inline void sum_over_ranks(const Communicator& comm, const ZoneSeries& series) {
-  if (comm.size() == 1 || series.size() == 0) return;
-  std::vector<std::int64_t> v(series.rows.data(), series.rows.data() + series.rows.span());
-  comm.sum(v.data(), v.size());
-  for (std::size_t r = 0; r < series.size(); ++r)
-    for (int f = 0; f < zser::fields; ++f)
-      if (f != zser::samples) series.rows(r, std::size_t(f)) = v[r * zser::fields + std::size_t(f)];
+  sum_series_rows(comm, series.rows.data(), series.rows.span());
 }
 
 // Every accumulator of RunStatistics, but the per-particle tracking arrays (collect_statistics sums

@@ -115,6 +115,10 @@ struct GasReport {
   // inlet links, and the velocity scale that makes them equal (LatticeInletFlows).
   double nozzle_flow_specified = 0, nozzle_flow_delivered = 0, nozzle_scale = 1;
   double distributor_flow_specified = 0, distributor_flow_delivered = 0, distributor_scale = 1;
+  // The spin-up on z slabs over several ranks (lattice_gas.hpp): cells per rank (halos aside) and
+  // the bytes all ranks sent per lattice step (halos, and the checks' reductions); 0: not split.
+  std::int64_t slab_cells_min = 0, slab_cells_max = 0;
+  double slab_bytes_per_step = 0;
 };
 
 // One row of the run's time series (src/statistics/zone_series.hpp): [t0, t1) of simulated time.
@@ -161,6 +165,7 @@ struct RunResult {
   // Ranks (MPI): the particles are split by id; the gas is on every rank.
   int ranks = 1;
   std::int64_t rank_particles_min = 0, rank_particles_max = 0;   // the smallest and largest block
+  double rank_imbalance = 1.0;        // largest block / mean block
   double rank_bytes_per_step = 0.0;   // bytes the ranks sent each other per step (sums, gathers), all ranks
   double rank_collectives_per_step = 0.0;   // collectives (sums, gathers) per step, each rank
   std::uint64_t seed = 0;

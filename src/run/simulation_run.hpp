@@ -190,6 +190,7 @@ void finish_result(const Scene& s, const ParticleStore<Real>& p, const RunStatis
   res.ranks = ranks.size();
   res.rank_particles_max = std::int64_t(IdBlock::of(std::uint64_t(s.count), 0, ranks.size()).count);
   res.rank_particles_min = std::int64_t(IdBlock::of(std::uint64_t(s.count), ranks.size() - 1, ranks.size()).count);
+  res.rank_imbalance = s.count > 0 ? double(res.rank_particles_max) * ranks.size() / double(s.count) : 1.0;
   res.seed = s.seed;
   res.precision = to_string(s.precision);
   res.integrator = Integrator::name;
@@ -264,7 +265,7 @@ void start_gas(Lattice& lat, const Scene& s, const RunOptions& opts, std::vector
                const Communicator& ranks) {
   collectively(ranks, [&] {   // a field file one rank cannot read fails every rank
     if (!s.lattice.field_file.empty()) load_field(lat, s);
-    else spin_up(lat, s, opts.quiet);
+    else spin_up(lat, s, opts.quiet, ranks);
   });
   if (!opts.write_outputs) return;
   root_output(ranks, [&] {
@@ -295,7 +296,8 @@ struct TrackingPermutation {
 
 // One run's time loop, in the phases a step goes through (run_with below reads as their order).
 // The gas is the analytic field or a lattice (Lattice = NoLattice: none); on several ranks each
-// holds a block of the particle ids and the gas is the same on every rank.
+// holds a block of the particle ids, and the field the particles read is the same on every rank
+// (a gas that changes is stepped on z slabs, one per rank, and gathered after each advance).
 template <class Real, class Drag, class Integrator, class Walls, class Bed, class Lattice>
 class TimeLoop {
  public:
@@ -364,6 +366,7 @@ class TimeLoop {
       deposit_drag(exec_, p_, lat_->gas, drag_, prm_, *lat_->deposit);
       sum_over_ranks(ranks_, lat_->deposit->acc);   // every rank's particles drive the one gas
       finish_force_deposit(exec_, *lat_->deposit, lat_->solver->force);
+      lat_->share_force();   // to this rank's slab, when the gas steps on slabs
     }
   }
 
@@ -380,12 +383,12 @@ class TimeLoop {
     for (int k = 0; k < tally::size; ++k) st_.push_tally(k) += t.v[k];
   }
 
-  // Phase 4 (transient and two-way coupling): the gas advances with the particles.
+  // Phase 4 (transient and two-way coupling): the gas advances with the particles (on several
+  // ranks, each its z slab, the velocity then gathered to every rank).
   void advance_gas() {
     if constexpr (has_lattice) {
       if (s_.lattice.coupling == Coupling::frozen) return;
-      lat_->solver->step(lat_->setup.substeps);
-      lat_->refresh(false);
+      lat_->advance(lat_->setup.substeps, ranks_);
     }
   }
 
@@ -444,6 +447,7 @@ class TimeLoop {
       RankCheckpointReader in(ranks_, block_, std::uint64_t(s_.count), opts_.restart_from, state_text_, SPOUTFLOW_VERSION);
       visit_state(in, p_, st_, series_, done_, earlier_seconds_, lat_);
     });
+    if constexpr (has_lattice) resume_slabs(*lat_, s_, ranks_);
     total_seconds_ = earlier_seconds_;
     if (done_ >= nsteps())
       throw SceneError(s_.source + ": the checkpoint " + opts_.restart_from + " is at step " + std::to_string(done_) +
@@ -475,6 +479,7 @@ class TimeLoop {
 
   void checkpoint(std::int64_t step) {
     Kokkos::fence();
+    if constexpr (has_lattice) lat_->assemble(ranks_);   // the slabs' lattice, whole on every rank
     RankCheckpointWriter out(ranks_, s_.output_dir + "/checkpoint.h5", state_text_, SPOUTFLOW_VERSION);   // the first rank writes
     visit_state(out, p_, st_, series_, step, total_seconds_, lat_);
     out.commit();
