@@ -102,6 +102,13 @@ if(EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
 find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  # Mutated scenes and command lines end with exit 0 or 2 and a message naming the file, never a
+  # crash or a hang (tests/scene_fuzz.py; a fixed seed, 600 mutants: about 20 s).
+  add_test(NAME fuzz.scenes COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scene_fuzz.py ${_cli}
+           ${CMAKE_CURRENT_BINARY_DIR}/fuzz --cases 600 --seed 1)
+  set_tests_properties(fuzz.scenes PROPERTIES TIMEOUT 600)
+endif()
 # tools/plot_run.py on the small run's output, headless (skipped, 77, without its modules), and
 # checkpoint/restart through the CLI with an independent reader of the XDMF index.
 if(Python3_FOUND)
