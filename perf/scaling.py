@@ -108,14 +108,15 @@ def report(runs, a):
                f"{a.time} s (its frozen gas read from one spin-up), `--snapshots 0`. Rates are particle-steps/s "
                "of the whole run's time loop.\n")
     out.append("## Measured\n")
-    out.append("| run | ranks x threads | particles | particle-steps/s | vs 1 x 1 | bytes sent per step | collectives per step |")
-    out.append("|---|---|---|---|---|---|---|")
+    out.append("| run | ranks x threads | particles | particle-steps/s | vs 1 x 1 | bytes sent per step | collectives per step "
+               "| halo messages per step |")
+    out.append("|---|---|---|---|---|---|---|---|")
 
     def row(name, r, rt):
         rk = r["ranks"]
         out.append(f"| {name} | {rt} | {r['particles']} | {r['particle_steps_per_s']:.3g} | "
                    f"{r['particle_steps_per_s'] / rate1:.2f} | {rk['bytes_sent_per_step']:.3g} | "
-                   f"{rk['collectives_per_step']:.3g} |")
+                   f"{rk['collectives_per_step']:.3g} | {rk.get('messages_per_step', 0):.3g} |")
     row("strong", r11, "1 x 1")
     row("strong", r12, "1 x 2")
     row("strong", r21, "2 x 1")

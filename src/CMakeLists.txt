@@ -16,7 +16,7 @@ set(_spoutflow_scene_src scene/scene.cpp)
 if("CUDA" IN_LIST Kokkos_DEVICES)
   add_library(spoutflow_scene_host OBJECT scene/scene.cpp)
   target_include_directories(spoutflow_scene_host PRIVATE ${_spoutflow_src_dirs} ${PROJECT_SOURCE_DIR}/common
-                             ${PROJECT_SOURCE_DIR}/geometry ${PROJECT_SOURCE_DIR}/kernels)
+                             ${PROJECT_SOURCE_DIR}/geometry ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/kernels/lattice)
   target_compile_definitions(spoutflow_scene_host PRIVATE SPOUTFLOW_HOST_ONLY)
   target_link_libraries(spoutflow_scene_host PRIVATE tomlplusplus::tomlplusplus spoutflow_warnings)
   set(_spoutflow_scene_src $<TARGET_OBJECTS:spoutflow_scene_host>)

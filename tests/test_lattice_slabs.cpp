@@ -1,4 +1,4 @@
-// test_lattice_slabs.cpp: a lattice split into z slabs (kernels/lattice_slab.hpp) computes the
+// test_lattice_slabs.cpp: a lattice split into z slabs (kernels/lattice/lattice_slab.hpp) computes the
 // whole lattice's field bit for bit. The slabs run in one process here, their halos exchanged by
 // copying the packed faces (what the MPI exchange moves); mpi.identity_* checks the same through
 // MPI on 2 and 3 ranks. Cases: the flagship bed (inlets, outlet, the draft tube thinner than a

@@ -252,7 +252,8 @@ std::string summary_json(const RunResult& r) {
   o << "  \"ranks\": {\"count\": " << r.ranks << ", \"particles_min\": " << r.rank_particles_min
     << ", \"particles_max\": " << r.rank_particles_max << ", \"imbalance\": " << num(r.rank_imbalance)
     << ", \"bytes_sent_per_step\": " << num(r.rank_bytes_per_step)
-    << ", \"collectives_per_step\": " << num(r.rank_collectives_per_step);
+    << ", \"collectives_per_step\": " << num(r.rank_collectives_per_step)
+    << ", \"messages_per_step\": " << num(r.rank_messages_per_step);
   if (gr.slab_cells_max > 0)   // the lattice's spin-up on slabs
     o << ", \"lattice_cells_min\": " << gr.slab_cells_min << ", \"lattice_cells_max\": " << gr.slab_cells_max
       << ", \"lattice_imbalance\": " << num(double(gr.slab_cells_max) * r.ranks / double(gr.nx * std::int64_t(gr.ny) * gr.nz))

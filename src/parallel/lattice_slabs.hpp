@@ -1,4 +1,4 @@
-// lattice_slabs.hpp: the lattice on z slabs over the ranks (kernels/lattice_slab.hpp) — the halo
+// lattice_slabs.hpp: the lattice on z slabs over the ranks (kernels/lattice/lattice_slab.hpp) — the halo
 // exchange and the slabs' reductions through the Communicator, and the slabs assembled into the
 // whole lattice on every rank once the spin-up is done (the gas of a run stays replicated).
 #pragma once

@@ -37,7 +37,7 @@ struct SceneLatticeSetup {
   LatticeBox box;
   LatticeInlet inlet;
 };
-SceneLatticeSetup scene_lattice_setup(const Scene& s);
+SceneLatticeSetup scene_lattice_setup(const Scene& s, double copies = 1.0);   // copies: see check_lattice
 
 template <class Real, class Interp, class Exec = Kokkos::DefaultExecutionSpace>
 struct SceneLattice {

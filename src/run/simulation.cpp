@@ -17,7 +17,8 @@ std::vector<RunResult> run_pass_double(const std::vector<Scene>& m, const RunOpt
 
 namespace {
 // check_runnable on several ranks: the memory of this node is judged for its ranks' blocks of
-// particles (and their copies of the gas), the rest for the whole scene.
+// particles and their copies of the gas (each rank holds the whole lattice and, stepping on z
+// slabs, its slab: 1/R more), the rest for the whole scene.
 double check_runnable_on_ranks(const Scene& s, const Communicator& ranks) {
   validate_scene(s);
   const double free = check_injection_region(s);
@@ -25,7 +26,7 @@ double check_runnable_on_ranks(const Scene& s, const Communicator& ranks) {
   share.count = std::int64_t(IdBlock::of(std::uint64_t(s.count), 0, ranks.size()).count) * ranks.node_size();
   try {
     check_memory(share);
-    check_lattice(share);
+    check_lattice(share, double(ranks.node_size()) * (1.0 + 1.0 / double(ranks.size())));
   } catch (const ResourceError& e) {
     throw ResourceError("the " + std::to_string(ranks.node_size()) + " ranks on this node (" + std::to_string(share.count) +
                         " of the " + std::to_string(s.count) + " particles): " + e.what() + " (or run on more nodes)");

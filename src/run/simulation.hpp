@@ -168,6 +168,7 @@ struct RunResult {
   double rank_imbalance = 1.0;        // largest block / mean block
   double rank_bytes_per_step = 0.0;   // bytes the ranks sent each other per step (sums, gathers), all ranks
   double rank_collectives_per_step = 0.0;   // collectives (sums, gathers) per step, each rank
+  double rank_messages_per_step = 0.0;      // point-to-point messages (halos) per step, the first rank
   std::uint64_t seed = 0;
   std::string precision, integrator, drag, gas, walls;   // walls: "fixed" fast path or "models"
   bool rotation = false;

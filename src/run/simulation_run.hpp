@@ -335,6 +335,7 @@ class TimeLoop {
     timer_.reset();
     sent_before_ = ranks_.bytes_sent();
     collectives_before_ = ranks_.collectives();
+    messages_before_ = ranks_.messages();
   }
 
   std::int64_t first_step() const { return done_ + 1; }
@@ -420,6 +421,7 @@ class TimeLoop {
     total_seconds_ = earlier_seconds_ + res_.wall_seconds;
     const double loop_steps = double(std::max<std::int64_t>(1, nsteps() - done_));
     res_.rank_collectives_per_step = double(ranks_.collectives() - collectives_before_) / loop_steps;
+    res_.rank_messages_per_step = double(ranks_.messages() - messages_before_) / loop_steps;
     res_.rank_bytes_per_step = double(ranks_.sum(ranks_.bytes_sent() - sent_before_)) / loop_steps;
     if (opts_.write_outputs && (s_.checkpoint == CheckpointWhen::end || ckpt_every_ > 0)) {
       checkpoint(nsteps());
@@ -515,7 +517,7 @@ class TimeLoop {
   RunResult res_;
   Kokkos::Timer timer_;
   double stats_seconds_ = 0.0, sort_seconds_ = 0.0, measure_start_ = 0.0;
-  std::int64_t sent_before_ = 0, collectives_before_ = 0;
+  std::int64_t sent_before_ = 0, collectives_before_ = 0, messages_before_ = 0;
 };
 
 template <class Real, class Drag, class Integrator, class Walls, class Bed, class Lattice>

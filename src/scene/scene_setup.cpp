@@ -198,7 +198,7 @@ void check_memory(const Scene& s) {
   }
 }
 
-SceneLatticeSetup scene_lattice_setup(const Scene& s) {
+SceneLatticeSetup scene_lattice_setup(const Scene& s, double copies) {
   const LatticeSpec& L = s.lattice;
   const std::string where = s.source + ": [lattice] (cells_across = " + std::to_string(L.cells_across) +
                             ", mach_limit = " + fmt(L.mach_limit) + ", smagorinsky = " +
@@ -257,9 +257,10 @@ SceneLatticeSetup scene_lattice_setup(const Scene& s) {
                                                              : LatticeSolver<double>::bytes_per_cell() + 24.0) +
                           (L.coupling == Coupling::two_way ? 24.0 : 0.0);
   const std::uint64_t avail = available_memory_bytes();
-  if (avail > 0 && cells * per_cell + double(particle_bytes(s)) > 0.8 * double(avail))
+  if (avail > 0 && copies * cells * per_cell + double(particle_bytes(s)) > 0.8 * double(avail))
     throw ResourceError(where + "the lattice (" + std::to_string(out.box.n[0]) + "x" + std::to_string(out.box.n[1]) + "x" +
                         std::to_string(out.box.n[2]) + " cells, " + gib(cells * per_cell) +
+                        (copies != 1.0 ? " each, held " + fmt(copies) + " times on this node" : std::string()) +
                         ") and the particles do not fit in 80 % of the " + gib(double(avail)) +
                         " available: lower lattice.cells_across");
   // after the limits of the index and of the machine, which no choice of operator lifts
@@ -267,8 +268,8 @@ SceneLatticeSetup scene_lattice_setup(const Scene& s) {
   return out;
 }
 
-void check_lattice(const Scene& s) {
-  if (s.gas == GasKind::lattice) scene_lattice_setup(s);
+void check_lattice(const Scene& s, double copies) {
+  if (s.gas == GasKind::lattice) scene_lattice_setup(s, copies);
 }
 
 double check_runnable(const Scene& s) {

@@ -98,8 +98,9 @@ std::uint64_t available_memory_bytes();
 void check_memory(const Scene& s);
 
 // For gas.model = "lattice": throws SceneError naming the [lattice] keys for an unstable setup,
-// ResourceError when the lattice does not fit in memory (scene_lattice_setup, lattice_gas.hpp).
-void check_lattice(const Scene& s);
+// ResourceError when the lattice does not fit in memory (scene_lattice_setup, lattice_gas.hpp),
+// `copies` times over (the ranks of a node each hold the whole lattice, and their slabs of it).
+void check_lattice(const Scene& s, double copies = 1.0);
 
 // Every check a run makes before it starts: the scene's rules (validate_scene), an injection
 // region with room, the particles' memory, the lattice's stability and memory. run_scene and
