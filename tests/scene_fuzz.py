@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Scene fuzzer: every scene of scenes/ and tests/scenes/, mutated, must end `spoutflow validate`
 (and, for a few that validate, a few-step `run`) with exit 0 or 2 and, on 2, a message that names
-the scene file; never a signal, a sanitizer report, an uncaught exception or a hang. The command
+the scene file (or the scene it extends where the offending key is); never a signal, a sanitizer report, an uncaught exception or a hang. The command
 line is fuzzed too (unknown flags, missing values, negative and absurd numbers): exit 2 with a
 message. Deterministic for a seed.
 
@@ -170,11 +170,29 @@ class Fuzz:
             self.failures.append(f"{what}: exit {r.returncode}{' ' + str(bad) if bad else ''}: {out.strip()[-400:]}")
             return None
         self.counts[r.returncode] = self.counts.get(r.returncode, 0) + 1
-        if r.returncode == 2 and scene is not None and os.path.basename(scene) not in out:
+        if r.returncode == 2 and scene is not None and not any(n in out for n in self.names(scene)):
             self.failures.append(f"{what}: exit 2 without naming {os.path.basename(scene)}: {out.strip()[-300:]}")
         if r.returncode == 2 and not out.strip():
             self.failures.append(f"{what}: exit 2 without a message")
         return r.returncode
+
+    @staticmethod
+    def names(scene):
+        """The scene's file name, and those of the scenes it extends (a refusal names the file, and
+        the line, where the offending key is)."""
+        out, seen, path = [os.path.basename(scene)], set(), scene
+        while path not in seen and os.path.isfile(path):
+            seen.add(path)
+            try:
+                with open(path, "rb") as f:
+                    ext = tomllib.load(f).get("extends")
+            except (OSError, tomllib.TOMLDecodeError, ValueError):
+                break
+            if not isinstance(ext, str) or not ext:
+                break
+            path = os.path.normpath(os.path.join(os.path.dirname(path), ext))
+            out.append(os.path.basename(path))
+        return out
 
     def scene(self, what, path, try_run):
         code = self.check(what, [self.a.cli, "validate", path], path)

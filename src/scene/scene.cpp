@@ -958,9 +958,6 @@ class Report {
     std::string where = source_;
     if (at) where = at->file + ":" + std::to_string(at->at.line) + ":" + std::to_string(at->at.column);
     if (at && at->file == setting_source) where = setting_source;   // one line each: no position to give
-    // A key set in a scene this one extends: name the scene that was run too (its own keys may be
-    // the other half of a cross-key rule).
-    else if (at && at->file != source_) where += " (in a scene " + source_ + " extends)";
     throw SceneError(where + ": " + text);
   }
   [[noreturn]] void fail(const toml::source_region& r, const std::string& text) const { fail(where(r), text); }
