@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <type_traits>
 
 #include "atomic_file.hpp"
@@ -64,9 +65,26 @@ std::uint64_t fnv(std::uint64_t h, const void* data, std::size_t n) {
 
 constexpr const char* hash_attr = "spoutflow_content_hash";
 constexpr const char* list_attr = "spoutflow_datasets";
+// FNV-1a over every other root attribute (name, then its bytes), in name order: the metadata a
+// run reads (a gas field's grid, a checkpoint's scene) is as protected as the data.
+constexpr const char* attributes_hash_attr = "spoutflow_attributes_hash";
 
-struct Silence {   // HDF5 prints its error stack by default; our messages say what failed
-  Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+std::uint64_t attributes_hash(const std::map<std::string, std::string>& by_name) {
+  std::uint64_t h = fnv_offset;
+  for (const auto& [name, bytes] : by_name) h = fnv(fnv(h, name.data(), name.size()), bytes.data(), bytes.size());
+  return h;
+}
+
+// Before the first HDF5 call. HDF5 prints its error stack by default; our messages say what
+// failed. And HDF5 1.10 closes the files still open at exit, where a file whose close failed (a
+// full disk) is closed again and crashes the process (SIGSEGV in H5F__close_cb, found by
+// tests/fault_injection.py disk): spoutflow closes every file itself, so the library is not shut
+// down at exit (H5dont_atexit; a program that called HDF5 earlier, as some tests do, keeps it).
+struct Silence {
+  Silence() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 
 // Closes an HDF5 handle at scope exit.
@@ -143,20 +161,25 @@ void H5Out::attribute(const std::string& name, const std::string& value) {
   H5Tset_strpad(type.id, H5T_STR_NULLPAD);
   const std::string padded = value.empty() ? std::string(1, '\0') : value;
   write_attribute(file_, path_, name, type.id, padded.data());
+  attributes_[name] = padded;
 }
 void H5Out::attribute(const std::string& name, double value) {
   write_attribute(file_, path_, name, H5T_NATIVE_DOUBLE, &value);
+  attributes_[name] = std::string(reinterpret_cast<const char*>(&value), sizeof value);
 }
 void H5Out::attribute(const std::string& name, std::int64_t value) {
   write_attribute(file_, path_, name, H5T_NATIVE_INT64, &value);
+  attributes_[name] = std::string(reinterpret_cast<const char*>(&value), sizeof value);
 }
 
 void H5Out::commit() {
   attribute(list_attr, datasets_);
+  const std::int64_t attributes = std::int64_t(attributes_hash(attributes_));
+  attribute(attributes_hash_attr, attributes);
   attribute(hash_attr, std::int64_t(hash_));
   const herr_t closed = H5Fclose(file_);
   file_ = -1;
-  if (closed < 0) throw IoError(tmp_ + ": cannot finish the HDF5 file (disk full?)");
+  if (closed < 0) throw IoError(path_ + ": cannot finish the HDF5 file (disk full?)");
   replace_durably(tmp_, path_);   // removes tmp_ itself when it fails
   committed_ = true;
 }
@@ -287,6 +310,37 @@ void H5In::verify() const {
   }
   if (std::int64_t(h) != attribute_int(hash_attr))
     throw IoError(path_ + ": content hash mismatch: the data were damaged after they were written");
+  // files of spoutflow before the attributes' hash have none: their datasets alone are checked
+  if (has_attribute(attributes_hash_attr) &&
+      std::int64_t(attributes_hash(root_attributes())) != attribute_int(attributes_hash_attr))
+    throw IoError(path_ + ": attribute hash mismatch: its metadata were damaged or changed (an attribute added or "
+                          "altered) after it was written");
+}
+
+std::map<std::string, std::string> H5In::root_attributes() const {
+  std::vector<std::string> names;
+  const auto collect = [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
+    static_cast<std::vector<std::string>*>(out)->push_back(name);
+    return 0;
+  };
+  if (H5Aiterate2(file_, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &names) < 0)
+    throw IoError(path_ + ": cannot list its attributes: the file is damaged");
+  std::map<std::string, std::string> out;
+  for (const std::string& name : names) {
+    if (name == hash_attr || name == attributes_hash_attr) continue;
+    const Handle attr{H5Aopen(file_, name.c_str(), H5P_DEFAULT), H5Aclose};
+    const Handle type{H5Aget_type(attr.id), H5Tclose};
+    const Handle native{H5Tget_native_type(type.id, H5T_DIR_ASCEND), H5Tclose};
+    const Handle space{H5Aget_space(attr.id), H5Sclose};
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id);
+    const std::size_t elem = native.id < 0 ? 0 : H5Tget_size(native.id);
+    if (attr.id < 0 || n < 0 || elem == 0) throw IoError(path_ + ": cannot read attribute " + name + ": the file is damaged");
+    std::string bytes(std::size_t(n) * elem, '\0');
+    if (H5Aread(attr.id, native.id, bytes.data()) < 0)
+      throw IoError(path_ + ": cannot read attribute " + name + ": the file is damaged");
+    out[name] = std::move(bytes);
+  }
+  return out;
 }
 
 #define SPOUTFLOW_H5_TYPES(X) X(double) X(float) X(std::int64_t) X(std::int32_t) X(std::uint32_t) X(std::uint8_t) X(std::int8_t)

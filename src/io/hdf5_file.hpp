@@ -4,10 +4,12 @@
 // Writes go to `<path>.tmp.<pid>` and are renamed over `path` only by commit(), so a failed or
 // interrupted write never leaves a truncated file or destroys the previous one (the file and the
 // rename are synced to disk, atomic_file.hpp). commit() stores
-// an FNV-1a hash of every dataset (name and bytes, in write order); verify() recomputes it, which
-// catches a file whose HDF5 structure is intact but whose data were damaged.
+// an FNV-1a hash of every dataset (name and bytes, in write order) and one of the root attributes
+// (name and bytes, in name order); verify() recomputes both, which catches a file whose HDF5
+// structure is intact but whose data or metadata were damaged.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,7 @@ class H5Out {
   bool committed_ = false;
   std::uint64_t hash_;
   std::string datasets_;   // comma-separated, in write order (for verify)
+  std::map<std::string, std::string> attributes_;   // name -> the bytes written (for the attributes' hash)
 };
 
 class H5In {
@@ -80,6 +83,7 @@ class H5In {
  private:
   void read_raw(const std::string& name, std::int64_t type, void* data, std::size_t n, std::size_t elem) const;
   std::int64_t dataset(const std::string& name, std::int64_t type) const;
+  std::map<std::string, std::string> root_attributes() const;   // every one's bytes, native order
   std::string path_;
   std::int64_t file_ = -1;
 };

@@ -730,7 +730,7 @@ void write_file_atomic(const std::string& path, const std::string& text) {
     f.close();
     if (!f) {
       std::remove(tmp.c_str());
-      throw IoError(tmp + ": write failed: " + std::strerror(errno));
+      throw IoError(path + ": write failed: " + std::strerror(errno));
     }
   }
   replace_durably(tmp, path);
