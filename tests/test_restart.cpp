@@ -1,5 +1,6 @@
 // test_restart.cpp: a run split in two (N/2 steps, checkpoint, restart, N/2 more) ends in the
-// same state, bit for bit, as the run in one piece; a restart past the end is refused.
+// same state, bit for bit, as the run in one piece; a restart at the end writes the outputs again,
+// one past it is refused.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -110,16 +111,31 @@ TEST_CASE("A run split at a checkpoint equals the run in one piece, bit for bit"
   CHECK(fs::exists(split + "/snapshots/particles_000400.h5"));
 }
 
-TEST_CASE("A restart at or past the end of the run is refused, naming the remedy", "[restart]") {
+TEST_CASE("A restart at the last step writes the run's outputs again, and past it is refused, naming the remedy",
+          "[restart]") {
   const fs::path root = fs::temp_directory_path() / "spoutflow-test-restart-end";
   fs::remove_all(root);
   Scene s = small_flagship("fixed", root.string());
   s.steps = 50;
   s.warmup = 0.01;
-  run(s);
+  const RunResult whole = run(s);
+  // the final checkpoint of a run killed before its tables: a restart runs no step and reports
+  // the whole run's statistics from it
+  const RunResult again = run(s, root.string() + "/checkpoint.h5");
+  CHECK(again.restart_step == 50);
+  CHECK(again.impacts == whole.impacts);
+  CHECK(whole.impacts > 0);
+  CHECK(again.samples == whole.samples);
+  for (int z = 0; z < 4; ++z) {
+    CHECK(again.zones[z].samples == whole.zones[z].samples);
+    CHECK(again.zones[z].mean_vz == whole.zones[z].mean_vz);
+  }
+  CHECK(again.snapshots == 0);
+  CHECK(fs::exists(root / "snapshots/particles_000050.h5"));   // the first run's, kept
+  s.steps = 40;
   try {
     run(s, root.string() + "/checkpoint.h5");
-    FAIL("restart at the end was accepted");
+    FAIL("restart past the end was accepted");
   } catch (const SceneError& e) {
     CHECK(std::string(e.what()).find("is at step 50") != std::string::npos);
     CHECK(std::string(e.what()).find("give a longer --time or --steps") != std::string::npos);

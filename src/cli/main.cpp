@@ -195,7 +195,10 @@ int do_run(const std::string& program, RunArgs a, const std::vector<std::string>
   remove_earlier_run(s.output_dir, write_run_outputs(s.output_dir, r), r.kept_through_step);
   const std::string path = s.output_dir + "/summary.json";
   if (!a.quiet) std::cerr << "\n";
-  if (r.restart_step > 0)
+  if (r.restart_step > 0 && r.restart_step == r.steps)
+    std::cout << "the checkpoint " << a.restart << " is the run's last step (" << r.steps
+              << "): no step run, its outputs written from it (a longer --time or --steps continues it)\n";
+  else if (r.restart_step > 0)
     std::cout << "continued from step " << r.restart_step << " (t = " << number(double(r.restart_step) * s.dt)
               << " s) of " << a.restart << "; this run: steps " << r.restart_step + 1 << " to " << r.steps << "\n";
   spoutflow::print_summary(r, std::cout);

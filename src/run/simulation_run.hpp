@@ -15,6 +15,7 @@
 #include "frame_gather.hpp"
 #include "lattice_gas.hpp"
 #include "output_folder.hpp"
+#include "particle_fates.hpp"
 #include "particle_sort.hpp"
 #include "sdf_grid.hpp"
 #include "summary.hpp"
@@ -231,10 +232,12 @@ void finish_result(const Scene& s, const ParticleStore<Real>& p, const RunStatis
   }
   res.impacts = st.push_tally(tally::impacts);
   res.impacts_warmup += res.impacts;   // every impact the push resolved, less those the tables hold
-  res.errors = st.push_tally(tally::errors);
   res.truncated_steps = st.push_tally(tally::truncated);
   res.resting_contacts = st.push_tally(tally::resting);
-  res.active = s.count - res.errors;
+  // the fates from the status array (no outlet: every particle not active is in error)
+  const FateCount fates = count_fates(exec, p);
+  res.active = ranks.sum(fates.active);
+  res.errors = ranks.sum(fates.not_active);
   res.wall_violations = ranks.sum(count_wall_violations(exec, p, bed));
   if constexpr (!std::is_same_v<Lattice, NoLattice>) {
     res.gas_report = lat->report;
@@ -447,11 +450,19 @@ class TimeLoop {
   void restore() {
     collectively(ranks_, [&] {
       RankCheckpointReader in(ranks_, block_, std::uint64_t(s_.count), opts_.restart_from, state_text_, SPOUTFLOW_VERSION);
+      in.io_scalar("step", done_);   // first: the arrays sized by the run's length are read after
+      refuse_past_end();
       visit_state(in, p_, st_, series_, done_, earlier_seconds_, lat_);
     });
     if constexpr (has_lattice) resume_slabs(*lat_, s_, ranks_);
     total_seconds_ = earlier_seconds_;
-    if (done_ >= nsteps())
+  }
+
+  // A checkpoint at the last step is the final one of a run that may have been killed before its
+  // tables were written: the restart runs no step and writes them (the statistics are in it).
+  // One past the end cannot be continued.
+  void refuse_past_end() const {
+    if (done_ > nsteps())
       throw SceneError(s_.source + ": the checkpoint " + opts_.restart_from + " is at step " + std::to_string(done_) +
                        " (t = " + std::to_string(double(done_) * s_.dt) + " s) and the run ends at step " +
                        std::to_string(nsteps()) + ": give a longer --time or --steps to continue it");
