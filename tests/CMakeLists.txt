@@ -51,6 +51,24 @@ add_test(NAME cli.validate_lattice_memory COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
 add_test(NAME cli.validate_lattice_stability COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${_scenes}/lattice_no_subgrid.toml
          -DRC=2 "-DMATCH=smagorinsky = 0\\).*unstable.*refine the lattice to dx <= [0-9.e-]+ m \\(it is 0\\.00625 m.*lattice\\.cells_across >= [0-9]+, beyond the key's limit of 1024: set lattice\\.smagorinsky > 0"
          -P ${_expect})
+# More particles than memory: exit 5 with the estimate, the limit and the count that fits (on a
+# machine with less than ~390 GB; 4e9 particles at 78+ B each).
+add_test(NAME cli.validate_particle_memory COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+         -DARGS=validate|${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml|-n|4000000000
+         -DRC=5 "-DMATCH=particles\\.count = 4000000000 needs [0-9.]+ GiB \\([0-9]+ B/particle, double\\) but only [0-9.]+ GiB are available \\(limit 80 %: at most [0-9]+ particles\\)"
+         -P ${_expect})
+# An injection region inside the draft tube's wall (r 25.5..27.5 mm, the wall is 25..28 mm): the
+# pilot points find no room, exit 2 before any allocation.
+add_test(NAME cli.injection_inside_wall COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+         "-DARGS=validate|${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml|--set|injection.region=cylinder|--set|injection.r_min=0.0255|--set|injection.r_max=0.0275|--set|injection.z_min=0.05|--set|injection.z_max=0.15"
+         -DRC=2 "-DMATCH=injection\\.region = \"cylinder\" \\(r 0\\.0255\\.\\.0\\.0275 m, z 0\\.05\\.\\.0\\.15 m\\) lies inside walls"
+         -P ${_expect})
+# A numerical failure: explicit Euler at tau_p/dt ~ 1e-6 (0.1 um cores) blows up; the watchdog
+# freezes every particle in the fate `error`, the fates say so, exit 3.
+add_test(NAME cli.numerical_failure COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+         "-DARGS=run|${PROJECT_SOURCE_DIR}/scenes/wurster_analytic.toml|-n|200|--steps|20|--warmup|0|-q|--out|${CMAKE_CURRENT_BINARY_DIR}/cli-numerical|--set|particles.diameter=1e-7|--set|run.integrator=euler"
+         -DRC=3 "-DMATCH=fates: 0 active, 200 error.*numerical failure: 200 particles became non-finite"
+         -P ${_expect})
 add_test(NAME cli.validate_bogus_option COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${_flagship}|-n|100|--bogus|x
          -DRC=2 "-DMATCH=unknown argument '--bogus'" -P ${_expect})
 add_test(NAME cli.validate_kokkos_flag COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=validate|${_flagship}|--kokkos-disable-warnings
@@ -108,6 +126,21 @@ if(Python3_FOUND)
   add_test(NAME fuzz.scenes COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scene_fuzz.py ${_cli}
            ${CMAKE_CURRENT_BINARY_DIR}/fuzz --cases 600 --seed 1)
   set_tests_properties(fuzz.scenes PROPERTIES TIMEOUT 600)
+  # Fault injection on every file a run writes (tests/fault_injection.py): runs killed at random
+  # points and continued from their checkpoint bit for bit; full disks and a read-only folder
+  # (root, where mounts are allowed; SKIPPED otherwise, with the reason); damaged checkpoint.h5
+  # and gas_field.h5 refused or harmless. The transient 12-cell lattice: every kind of file.
+  set(_fault ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.py)
+  set(_fault_scene ${CMAKE_CURRENT_SOURCE_DIR}/scenes/wurster_transient.toml)
+  add_test(NAME fault.kill COMMAND ${_fault} kill ${_cli} ${CMAKE_CURRENT_BINARY_DIR}/fault-kill ${_fault_scene}
+           --trials 10 --seed 1 -n 2000 --time 0.06 --warmup 0.01 --snapshots 0.005 --set output.checkpoint_interval=0.005
+           --set lattice.spinup_time=0.005)
+  add_test(NAME fault.disk COMMAND ${_fault} disk ${_cli} ${CMAKE_CURRENT_BINARY_DIR}/fault-disk ${_fault_scene}
+           -n 500 --steps 12 --warmup 0.002 --set lattice.spinup_time=0.002)
+  add_test(NAME fault.damage COMMAND ${_fault} damage ${_cli} ${CMAKE_CURRENT_BINARY_DIR}/fault-damage ${_fault_scene}
+           --offsets 30 --seed 1 -n 1000 --warmup 0.002)
+  set_tests_properties(fault.kill fault.disk fault.damage PROPERTIES TIMEOUT 900 PROCESSORS 2)
+  set_tests_properties(fault.disk PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endif()
 # tools/plot_run.py on the small run's output, headless (skipped, 77, without its modules), and
 # checkpoint/restart through the CLI with an independent reader of the XDMF index.

@@ -20,10 +20,9 @@ import os
 import subprocess
 import sys
 
+from run_outputs import differences, snapshot_differences, table_differences
+
 TIMEOUT = 600
-# summary.json keys that describe the machine and the split, not the run
-MACHINE_KEYS = {"threads", "ranks", "wall_clock_s", "statistics_wall_clock_s", "sort_wall_clock_s",
-                "particle_steps_per_s", "spinup_wall_s", "spinup_mlups"}
 
 
 def mpiexec(mpi, ranks):
@@ -36,49 +35,6 @@ def mpiexec(mpi, ranks):
 def run(cmd, threads):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false")
     return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=TIMEOUT)
-
-
-def differences(a, b, path=""):
-    """Paths where two parsed JSON values differ, the machine's keys left out."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        out = []
-        for k in sorted(set(a) | set(b)):
-            if k in MACHINE_KEYS:
-                continue
-            if k not in a or k not in b:
-                out.append(f"{path}/{k}: only in one")
-            else:
-                out += differences(a[k], b[k], f"{path}/{k}")
-        return out
-    if isinstance(a, list) and isinstance(b, list):
-        if len(a) != len(b):
-            return [f"{path}: {len(a)} against {len(b)} entries"]
-        return [d for i, (x, y) in enumerate(zip(a, b)) for d in differences(x, y, f"{path}[{i}]")]
-    return [] if a == b else [f"{path}: {a!r} against {b!r}"]
-
-
-def snapshot_differences(d1, d2):
-    """Datasets that differ between two runs' HDF5 outputs: every snapshot and the gas field (the
-    lattice's spin-up, on z slabs over the ranks)."""
-    import h5py
-    import numpy as np
-    out = []
-    snaps = os.path.join(d1, "snapshots")
-    files = [os.path.join("snapshots", n) for n in sorted(os.listdir(snaps))] if os.path.isdir(snaps) else []
-    if os.path.exists(os.path.join(d1, "gas_field.h5")):
-        files.append("gas_field.h5")
-    for name in files:
-        other = os.path.join(d2, name)
-        if not os.path.exists(other):
-            out.append(f"{name}: missing")
-            continue
-        with h5py.File(os.path.join(d1, name), "r") as f, h5py.File(other, "r") as g:
-            names = []
-            f.visit(lambda n: names.append(n) if isinstance(f[n], h5py.Dataset) else None)
-            for n in names:
-                if n not in g or not np.array_equal(f[n][()], g[n][()]):
-                    out.append(f"{name}:{n} differs")
-    return out
 
 
 def identity(cli, mpi, work, scene, args):
@@ -116,19 +72,6 @@ def identity(cli, mpi, work, scene, args):
 def launched(cli, mpi, ranks, args):
     cmd = [cli] + args
     return run(cmd if ranks == 1 else mpiexec(mpi, ranks) + cmd, 2 if ranks == 1 else 1)
-
-
-def table_differences(ref, d, what):
-    bad = []
-    for t in sorted(n for n in os.listdir(ref) if n.endswith(".csv")):
-        with open(os.path.join(ref, t), "rb") as f, open(os.path.join(d, t), "rb") as g:
-            if f.read() != g.read():
-                bad.append(f"{what}: {t} differs")
-    with open(os.path.join(ref, "summary.json")) as f, open(os.path.join(d, "summary.json")) as g:
-        a, b = json.load(f), json.load(g)
-    a.pop("restart_step", None)
-    b.pop("restart_step", None)
-    return bad + [f"{what}: summary.json{p}" for p in differences(a, b)]
 
 
 def restart(cli, mpi, work, scene, args):

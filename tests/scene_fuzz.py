@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Scene fuzzer: every scene of scenes/ and tests/scenes/, mutated, must end `spoutflow validate`
-(and, for a few that validate, a few-step `run`) with exit 0 or 2 and, on 2, a message that names
-the scene file (or the scene it extends where the offending key is); never a signal, a sanitizer report, an uncaught exception or a hang. The command
+(and, for a few that validate, a few-step `run`) with exit 0, 2 or 5 (a scene that does not fit in
+memory, as tests/scenes/lattice_800.toml) and, on 2 or 5, a message that names the scene file (or the scene it extends where the offending key is); never a signal, a sanitizer report, an uncaught exception or a hang. The command
 line is fuzzed too (unknown flags, missing values, negative and absurd numbers): exit 2 with a
 message. Deterministic for a seed.
 
@@ -154,10 +154,10 @@ class Fuzz:
     def __init__(self, a):
         self.a = a
         self.failures = []
-        self.counts = {0: 0, 2: 0}
+        self.counts = {0: 0, 2: 0, 5: 0}
         self.runs = 0
 
-    def check(self, what, cmd, scene=None, allowed=(0, 2)):
+    def check(self, what, cmd, scene=None, allowed=(0, 2, 5)):
         env = dict(os.environ, OMP_NUM_THREADS="1", OMP_PROC_BIND="false")
         try:
             r = subprocess.run(cmd, capture_output=True, timeout=self.a.timeout, env=env)
@@ -170,10 +170,10 @@ class Fuzz:
             self.failures.append(f"{what}: exit {r.returncode}{' ' + str(bad) if bad else ''}: {out.strip()[-400:]}")
             return None
         self.counts[r.returncode] = self.counts.get(r.returncode, 0) + 1
-        if r.returncode == 2 and scene is not None and not any(n in out for n in self.names(scene)):
-            self.failures.append(f"{what}: exit 2 without naming {os.path.basename(scene)}: {out.strip()[-300:]}")
-        if r.returncode == 2 and not out.strip():
-            self.failures.append(f"{what}: exit 2 without a message")
+        if r.returncode in (2, 5) and scene is not None and not any(n in out for n in self.names(scene)):
+            self.failures.append(f"{what}: exit {r.returncode} without naming {os.path.basename(scene)}: {out.strip()[-300:]}")
+        if r.returncode in (2, 5) and not out.strip():
+            self.failures.append(f"{what}: exit {r.returncode} without a message")
         return r.returncode
 
     @staticmethod
@@ -263,7 +263,7 @@ def cli_cases(a, fz):
         ["validate", flagship, "--threads", "-2"], ["validate", flagship, "--kokkos-nonsense=3"],
     ]
     for c in cases:
-        fz.check("command line: " + " ".join(x if x != flagship else "SCENE" for x in c), [a.cli] + c, None)
+        fz.check("command line: " + " ".join(x if x != flagship else "SCENE" for x in c), [a.cli] + c, None, (0, 2))
 
 
 def main():
@@ -280,6 +280,9 @@ def main():
     rng = random.Random(a.seed)
     fz = Fuzz(a)
     scenes = base_scenes()
+    tree = os.path.join(a.work, "tree")   # the scene folders copied, for mutants of the original bytes
+    for folder in sorted({os.path.dirname(p) for p in scenes}):
+        shutil.copytree(folder, os.path.join(tree, os.path.relpath(folder, ROOT)))
     parsed = {}
     for p in scenes:
         with open(p, "rb") as f:
@@ -290,16 +293,14 @@ def main():
         data, doc = parsed[base]
         path = os.path.join(a.work, f"m{i:05d}_{os.path.basename(base)}")
         if rng.random() < 0.3:   # bytes
-            text, what = mutate_text(rng, toml_text(with_absolute_extends(json.loads(json.dumps(doc)), base)).encode()
-                                     if rng.random() < 0.5 else data)
+            original = rng.random() >= 0.5
+            if original:
+                # beside the copy of its folder, so that a relative `extends` still finds its scene
+                path = os.path.join(tree, os.path.relpath(os.path.dirname(base), ROOT), os.path.basename(path))
+            text, what = mutate_text(rng, data if original else
+                                     toml_text(with_absolute_extends(json.loads(json.dumps(doc)), base)).encode())
             with open(path, "wb") as f:
                 f.write(text)
-            # a relative `extends` of an untouched original resolves from the mutant's folder: copy the targets
-            if b'extends = "' in text and what != "empty":
-                for target in re.findall(rb'extends = "([^"/]+\.toml)"', text):
-                    src = os.path.join(os.path.dirname(base), target.decode("utf-8", "replace"))
-                    if os.path.exists(src):
-                        shutil.copy(src, os.path.join(a.work, os.path.basename(src)))
         else:
             d = with_absolute_extends(json.loads(json.dumps(doc)), base)   # a deep copy (NaN-free originals)
             what = "; ".join(mutate_dict(rng, d) for _ in range(rng.choice([1, 1, 2, 3])))

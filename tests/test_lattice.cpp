@@ -372,7 +372,7 @@ TEST_CASE("lattice: the flagship jet runs stably with Smagorinsky", "[lattice]")
     const auto st = s.check();
     std::printf("[lattice] flagship step %lld: max Mach %.3f, max |rho - 1| %.3e\n", s.steps(), st.max_mach,
                 st.max_density_deviation);
-    // the field check's limits (RELIABILITY 8), after every block: finite, Mach <= 0.5, |rho - 1| <= 0.1
+    // the field check's limits (perf/RESULTS.md 20, failure mode 8), after every block: finite, Mach <= 0.5, |rho - 1| <= 0.1
     INFO("after step " << s.steps());
     CHECK(st.nonfinite == 0);
     CHECK(st.max_mach <= 0.5);

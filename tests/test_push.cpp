@@ -1,6 +1,7 @@
 // test_push.cpp: the particle push against analytic references: terminal velocity (Schiller-
 // Naumann, solved independently), exact relaxation (Stokes + gravity), explicit Euler's first
-// order, bounce-height decay, oblique fixed-coefficient impacts, no leaks at huge time steps,
+// order, bounce-height decay, oblique fixed-coefficient impacts, no leaks at huge time steps (and
+// at the corners and edges),
 // energy conservation with e = 1, the NaN watchdog, and the same particles on 1 and 2 threads.
 #include <catch2/catch.hpp>
 
@@ -368,6 +369,64 @@ TEST_CASE("no particle leaks through a wall at huge time steps", "[push][walls][
   }
 }
 
+namespace {
+
+// n particles of diameter d in the gas within `reach` of the point (r_t, z_t) of the r-z plane, at
+// random azimuths, each fired at that point (at its own azimuth) at `speed`.
+std::vector<HostParticle<double>> aimed_at(double r_t, double z_t, std::size_t n, double speed, double d, double reach,
+                                           std::uint64_t seed) {
+  const SpoutBed<double> bed{SpoutBedParams{}};
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0), A(0.0, 2.0 * M_PI);
+  std::vector<HostParticle<double>> out;
+  while (out.size() < n) {
+    const double r = r_t + reach * U(rng), z = z_t + reach * U(rng), a = A(rng);
+    if (r < 0.0 || z < 0.0) continue;
+    const Vec3<double> x{r * std::cos(a), r * std::sin(a), z}, t{r_t * std::cos(a), r_t * std::sin(a), z_t};
+    if (bed.phi(x) < 0.5 * d * 1.01 || norm(t - x) < 1e-4) continue;
+    out.push_back({x, (t - x) * (speed / norm(t - x)), d});
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("corners and edges: particles fired into the rim gap, at the tube's four edges and into the vessel's corners never leak",
+          "[push][walls][leak]") {
+  // The flagship bed: the tube wall is r 25..28 mm, z 15..215 mm (its lower rims 15 mm over the
+  // distributor), the vessel r 75 mm, z 0..600 mm. Each target is a concave corner (vessel and
+  // plate, vessel and lid) or a convex edge (the tube's rims), where a gradient is ambiguous and a
+  // step can meet two walls; every particle starts within 12 mm of it, so its first step reaches it.
+  const SpoutBed<double> bed{SpoutBedParams{}};
+  const QuiescentGas<double> gas;
+  struct Target { const char* name; double r, z; };
+  const Target targets[] = {{"gap under the rim, inner edge", 0.025, 0.015}, {"gap under the rim, outer edge", 0.028, 0.015},
+                            {"top rim, inner edge", 0.025, 0.215},           {"top rim, outer edge", 0.028, 0.215},
+                            {"vessel and distributor", 0.075, 0.0},          {"vessel and lid", 0.075, 0.6},
+                            {"gap: distributor below the rim", 0.0265, 0.0}};
+  for (const double dt : {5e-3, 2e-2}) {
+    for (const double en : {1.0, 0.5}) {
+      for (const Target& t : targets) {
+        INFO(t.name << ", dt = " << dt << " s, e_n = " << en);
+        std::int64_t violations = 0;
+        ParticleStore<double> p(2000);
+        load(p, aimed_at(t.r, t.z, 2000, 50.0, 1e-3, 0.012, 17));
+        const auto prm = params<double>(dt, {0, 0, -g0});
+        std::size_t missed = 0;
+        for (int step = 0; step < 20; ++step) {
+          push_particles(Exec(), p, bed, gas, DragNone{}, IntegratorExponential{}, uniform_walls<double>(en, 1.0), prm);
+          violations += count_wall_violations(Exec(), p, bed);
+          if (step == 0)   // each met a wall within 17 mm of the corner (its path) in its first step
+            for (auto n : read(p).impacts) missed += n == 0 ? 1 : 0;
+        }
+        CHECK(violations == 0);
+        CHECK(missed == 0);
+        for (auto s : read(p).status) CHECK(s == status_active);
+      }
+    }
+  }
+}
+
 TEST_CASE("kinetic energy is conserved with e_n = e_t = 1, no gas and no gravity", "[push][walls][energy]") {
   const SpoutBed<double> bed{SpoutBedParams{}};
   const QuiescentGas<double> gas;
@@ -388,6 +447,7 @@ TEST_CASE("kinetic energy is conserved with e_n = e_t = 1, no gas and no gravity
   double worst = 0;
   for (const auto& q : o.p) worst = std::max(worst, std::abs(norm(q.v) / 20.0 - 1.0));
   CHECK(worst < 1e-9);
+  for (auto s : o.status) CHECK(s == status_active);   // a particle frozen in error keeps its speed
 }
 
 #if defined(KOKKOS_ENABLE_SERIAL) && defined(KOKKOS_ENABLE_OPENMP)
@@ -417,7 +477,7 @@ TEST_CASE("the same particles on 1 thread (Serial) and on 2 threads (OpenMP)", "
 }
 #else
 TEST_CASE("repeatable particles on the only host backend of this Kokkos build", "[push][determinism]") {
-  WARN("this Kokkos lacks Serial or OpenMP: 1-vs-2-thread determinism is checked by the cli.threads_* tests only");
+  WARN("this Kokkos lacks Serial or OpenMP: 1-vs-2-thread determinism is checked by ctest cli.small_run only (--threads 1 against 2)");
   const SpoutBed<double> bed{SpoutBedParams{}};
   const SpoutGas<double> gas(SpoutGasParams{0.025, 0.028, 0.075, 0.01, 0.015, 0.215, 10.0, 0.5, 30.0});
   const auto init = fast_cloud(3000, 2.0, 1e-3, 3);
