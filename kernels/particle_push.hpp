@@ -7,9 +7,10 @@
 // trace still advances by that fraction (far less than any wall thickness, so no wall can be
 // crossed unseen). A step ending in a wall is bisected to the contact time, the wall model turns
 // the velocity, and a new segment starts from the contact point for the rest of the step.
-// A contact slower than rest_speed (normal speed in or out, m/s, the same in float and double)
-// against a forcing into the wall is sustained: the particle rests, slides or rolls on the wall
-// with the wall's Coulomb friction (contact_segment, integrators.hpp).
+// A contact slower than the rest threshold (normal speed in or out, m/s, the same in float and
+// double: rest_speed, or under a forcing above 1 g the speed of the same hop height) against a
+// forcing into the wall is sustained: the particle rests, slides or rolls on the wall with the
+// wall's Coulomb friction (contact_segment, integrators.hpp).
 // A bounded number of impacts and trace steps per particle-step keeps the loop finite; a
 // particle out of budget stays at its last safe point (counted as `truncated`). Every position
 // stored satisfies phi(x) >= r, evaluated with the same Real the kernel uses.
@@ -92,6 +93,9 @@ KOKKOS_INLINE_FUNCTION bool back_onto_held_wall(const Bed& bed, Vec3<Real> x, Re
 // wall of radius R it is -|v_t|^2/R (the wall must push the particle round: it is pressed on,
 // and rubs, by v_t^2/R more); on a convex one +|v_t|^2/R. Estimated from the normal a distance
 // h ahead; 0 where the normal turns by more than ~25 degrees over h (an edge, another face).
+// The normal is read h/2 nearer the wall, on the same normal line (an exact distance keeps its
+// gradient along it): in a corner the point h ahead can be nearer the other wall, whose normal
+// zeroed the estimate (fast slides in the gap under the tube then bounced: docs/physics.md 4.7).
 template <class Bed, class Real>
 KOKKOS_INLINE_FUNCTION Real curvature_forcing(const Bed& bed, const Vec3<Real>& x, const Vec3<Real>& n,
                                               const Vec3<Real>& v, Real h) {
@@ -99,7 +103,7 @@ KOKKOS_INLINE_FUNCTION Real curvature_forcing(const Bed& bed, const Vec3<Real>& 
   const Real s2 = dot(vt, vt);
   if (!(s2 > Real(0))) return Real(0);
   const Vec3<Real> e = vt * (Real(1) / kmath::sqrt(s2));
-  const Vec3<Real> n2 = bed.query(x + e * h).n;
+  const Vec3<Real> n2 = bed.query(x + e * h - n * (Real(0.5) * h)).n;
   if (dot(n2, n) < Real(0.9)) return Real(0);
   return s2 * dot(n2 - n, e) / h;
 }
@@ -117,6 +121,17 @@ KOKKOS_INLINE_FUNCTION Vec3<Real> turned_along_wall(const Vec3<Real>& v, const V
   const Real st = norm(w);
   const Real speed = kmath::sqrt(kmath::max(dot(v, v) + Real(2) * fn * lift, Real(0)));
   return st > Real(0) ? w * (speed / st) : w;
+}
+
+// The normal speed below which a contact pressed on by the normal forcing fn (< 0 into the wall,
+// per unit mass) is sustained: rest_speed up to 1 g, and above it the speed of the same hop
+// height, rest_speed^2 / (2 g0) (5 um at the default 0.01 m/s). A fast slide on a curved wall is
+// pressed on by v_t^2/R (1200 g at 30 m/s on the vessel): with the speed alone as the threshold,
+// its chord bounces decayed as e_n^k, each shorter than the last, until the impact budget ran out.
+template <class Real>
+KOKKOS_INLINE_FUNCTION Real rest_threshold(Real rest_speed, Real fn) {
+  const Real g0 = Real(9.80665);
+  return -fn > g0 ? rest_speed * kmath::sqrt(-fn / g0) : rest_speed;
 }
 
 template <bool Rotation, class Exec, class Real, class Mem, class Drag, class Integrator, class Bed, class Gas,
@@ -194,8 +209,9 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         // the wall continues on it without re-detecting the contact by bisection.
         const SdfHit<Real> hit = bed.query(xs);
         const Real vn = dot(v, hit.n);
-        const Real curv = kmath::abs(vn) <= P.rest_speed ? curvature_forcing(bed, xs, hit.n, v, r) : Real(0);
-        if (seg.normal_forcing(hit.n) + curv < Real(0) && kmath::abs(vn) <= P.rest_speed) {
+        const Real curv = curvature_forcing(bed, xs, hit.n, v, r);
+        const Real fn = seg.normal_forcing(hit.n) + curv;
+        if (fn < Real(0) && kmath::abs(vn) <= rest_threshold(P.rest_speed, fn)) {
           seg = contact_segment<Rotation, Segment>(xs, v, hit.n, u, P.accel, lambda, W.contact_friction(hit.face),
                                                    curv, remaining, spin);
           ++n_rest;
@@ -265,13 +281,11 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         spin.mode = spin_free;
         remaining -= ta;
         ts = Real(0);
-        // A contact slower than the rest speed against a normal forcing into the wall (the wall's
-        // curvature included) is resting or sliding, not an impact (no Zeno bouncing): the same
-        // physical speed in float and double.
-        const bool slow_in = -vn <= P.rest_speed;
-        const Real curv_in = slow_in ? curvature_forcing(bed, xs, hit.n, va, r) : Real(0);
-        const Real fn = dot(lambda * (u - va) + P.accel, hit.n) + curv_in;   // same ODE for every integrator
-        const bool resting_in = vn >= Real(0) || (fn < Real(0) && slow_in);
+        // A contact slower than the rest threshold against a normal forcing into the wall (the
+        // wall's curvature included) is resting or sliding, not an impact (no Zeno bouncing): the
+        // same physical speed in float and double.
+        const Real fn = dot(lambda * (u - va) + P.accel, hit.n) + curvature_forcing(bed, xs, hit.n, va, r);   // same ODE for every integrator
+        const bool resting_in = vn >= Real(0) || (fn < Real(0) && -vn <= rest_threshold(P.rest_speed, fn));
         Vec3<Real> vnew = va;
         if (!resting_in) {
           const CounterRng rng(P.seed, id(i), P.step, /*stream: walls*/ 2);
@@ -285,11 +299,10 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         }
         seg = Segment(xs, vnew, u, P.accel, lambda);
         const Real vn_out = dot(vnew, hit.n);
-        const bool slow_out = resting_in || vn_out <= P.rest_speed;
-        const Real curv_out = slow_out ? curvature_forcing(bed, xs, hit.n, vnew, r) : Real(0);
+        const Real curv_out = curvature_forcing(bed, xs, hit.n, vnew, r);
         const Real fn_out = seg.normal_forcing(hit.n) + curv_out;
         const bool again = resting_in && held;   // still held: a re-contact, bounded by max_trace alone
-        if (resting_in || (fn_out < Real(0) && vn_out <= P.rest_speed)) {
+        if (resting_in || (fn_out < Real(0) && vn_out <= rest_threshold(P.rest_speed, fn_out))) {
           seg = contact_segment<Rotation, Segment>(xs, vnew, hit.n, u, P.accel, lambda, W.contact_friction(hit.face),
                                                    curv_out, remaining, spin);
           creased = again && dot(hit.n, n_held) < Real(0.99);

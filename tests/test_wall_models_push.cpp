@@ -589,6 +589,47 @@ TEST_CASE("rest threshold is a speed: float and double bounce the same number of
   CHECK(drop(float(0), 0.05) == int(std::ceil(std::log(0.05 / v0) / std::log(e))));
 }
 
+TEST_CASE("a fast slide round the vessel wall ends its chord bounces at the rest hop height, not the rest speed",
+          "[impact][contact][float]") {
+  // No gravity, no gas: a core on the vessel wall (its centre on the circle rho = R - r) moving
+  // at v_t = 30 m/s round it and leaving it at v0 = 0.85 m/s flies a chord and meets the wall
+  // again at v0 (a chord of a circle is symmetric), then at e^k v0. The wall presses the slide on
+  // with v_t^2/rho = 1200 g, where the rest threshold is the speed of the hop height
+  // rest^2/(2 g0) at 1 g: v_rest = rest sqrt(v_t^2/(rho g0)) = 0.351 m/s. So the impacts are those
+  // of the drop test with v_rest: ceil(ln(v_rest/v0)/ln e) = 3 at e = 0.7; a threshold of
+  // 0.01 m/s alone gives 13, every ~0.1 ms apart, which ran out of impacts within a step at
+  // large steps. Afterwards the core slides on at 30 m/s, held on the circle, never truncated.
+  const double d = 1e-3, r = 0.5 * d, rho = 0.075 - r, e = 0.7, vt = 30.0, v0 = 0.85, rest = 0.01;
+  const double v_rest = rest * std::sqrt(vt * vt / (rho * 9.80665));
+  const int expect = int(std::ceil(std::log(v_rest / v0) / std::log(e)));
+  REQUIRE(expect == 3);
+  REQUIRE(int(std::ceil(std::log(rest / v0) / std::log(e))) == 13);   // the speed threshold's count
+  auto slide = [&](auto real) {
+    using Real = decltype(real);
+    const SpoutBed<Real> bed{SpoutBedParams{}};
+    const QuiescentGas<Real> gas;
+    const auto walls = uniform_walls<Real>(e, 1.0);
+    const double tol = double(default_contact_tol<Real>()) * r;
+    ParticleStore<Real> p(1);
+    load(p, std::vector<HostParticle<Real>>{{{Real(rho - 0.5 * tol), Real(0), Real(0.3)}, {Real(-v0), Real(vt), Real(0)}, Real(d)}});
+    auto prm = params<Real>(1e-4, {0, 0, 0});
+    prm.rest_speed = Real(rest);
+    std::int64_t truncated = 0;
+    for (int s = 0; s < 30; ++s) truncated += push_particles(Exec(), p, bed, gas, DragNone{}, IntegratorExponential{}, walls, prm).v[tally::truncated];
+    const auto st = read(p);
+    const Vec3<double> x{double(st.p[0].x.x), double(st.p[0].x.y), double(st.p[0].x.z)};
+    const Vec3<double> v{double(st.p[0].v.x), double(st.p[0].v.y), double(st.p[0].v.z)};
+    INFO((sizeof(Real) == 4 ? "float" : "double") << ": x " << x.x << " " << x.y << ", |v| " << norm(v));
+    CHECK(truncated == 0);
+    CHECK(std::hypot(x.x, x.y) == Approx(rho).margin(2 * tol));   // held on the circle
+    CHECK(std::abs(dot(v, x)) <= 1e-3 * norm(v) * rho);            // moving along the wall
+    CHECK(norm(v) == Approx(vt).epsilon(1e-3));                    // e_t = 1, frictionless: v_t kept
+    return int(st.impacts[0]);
+  };
+  CHECK(slide(double(0)) == expect);
+  CHECK(slide(float(0)) == expect);
+}
+
 TEST_CASE("float and double: the same impacts per particle on the distributor and the same zone velocities",
           "[impact][contact][float]") {
   // The flagship with the analytic gas, 3000 cores for 0.75 s (0.25 s warm-up), in each precision.

@@ -561,7 +561,7 @@ const std::vector<Section>& schema() {
              integer("sort_interval", between(0.0, 1e9), SCENE_FIELD(sort_interval))
                  .means("steps between sorts of the particles by gas-lattice cell (cache locality, no change in results); 0: never"),
              real("rest_speed", above(0.0).upto(1.0), "m/s", SCENE_FIELD(rest_speed))
-                 .means("a wall contact slower than this against a force into the wall rests or slides instead of bouncing"),
+                 .means("a wall contact slower than this against a force into the wall rests or slides instead of bouncing; under a force above 1 g (a fast slide on a curved wall) the speed of the same hop height, rest_speed^2/(2 g)"),
          }},
         {"gas",
          {

@@ -150,7 +150,8 @@ void preamble(std::ostream& o) {
     << "- **resting contacts** (`resting_contacts` in summary.json): wall contacts that were sustained instead "
        "of bounced: one for each particle-step that starts held against a wall (resting, sliding or rolling on "
        "from the step before), and one each time a contact within a step is slower than `run.rest_speed` "
-       "against a force into the wall (docs/physics.md 4.7). They are not impacts: no impact count or table "
+       "against a force into the wall (under a force above 1 g, the speed of the same hop height; "
+       "docs/physics.md 4.7). They are not impacts: no impact count or table "
        "includes them.\n\n";
 
   o << "## Codes in particle snapshots\n\n"
