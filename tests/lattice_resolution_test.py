@@ -13,7 +13,6 @@
 Exit 77 (skipped) without h5py/numpy.
 """
 import importlib.util
-import math
 import os
 import shutil
 import subprocess

@@ -20,7 +20,7 @@ import os
 import subprocess
 import sys
 
-from run_outputs import differences, snapshot_differences, table_differences
+from run_outputs import snapshot_differences, table_differences
 
 TIMEOUT = 600
 
@@ -52,20 +52,15 @@ def identity(cli, mpi, work, scene, args):
             sys.exit(f"FAIL: the run under mpiexec -n {ranks} reports {count} ranks (built without MPI?)")
         dirs[ranks] = d
     ref = dirs[1]
-    tables = sorted(n for n in os.listdir(ref) if n.endswith(".csv"))
+    tables = sorted(n for n in os.listdir(ref) if n.endswith((".csv", ".xdmf")))
     bad = []
     for ranks in (2, 3):
         d = dirs[ranks]
-        for t in tables:
-            with open(os.path.join(ref, t), "rb") as f, open(os.path.join(d, t), "rb") as g:
-                if f.read() != g.read():
-                    bad.append(f"{ranks} ranks: {t} differs")
-        with open(os.path.join(ref, "summary.json")) as f, open(os.path.join(d, "summary.json")) as g:
-            bad += [f"{ranks} ranks: summary.json{p}" for p in differences(json.load(f), json.load(g))]
+        bad += table_differences(ref, d, f"{ranks} ranks", ignore=())
         bad += [f"{ranks} ranks: {s}" for s in snapshot_differences(ref, d)]
     if bad:
         sys.exit("FAIL:\n  " + "\n  ".join(bad[:40]))
-    print(f"identical on 1, 2 and 3 ranks: {len(tables)} tables, summary.json, "
+    print(f"identical on 1, 2 and 3 ranks: {len(tables)} tables and XDMF indexes, summary.json, "
           f"{len(os.listdir(os.path.join(ref, 'snapshots'))) if os.path.isdir(os.path.join(ref, 'snapshots')) else 0} snapshots")
 
 

@@ -21,7 +21,6 @@ build/release/bin, so relative paths in the README work and outputs land in WORK
 Exit 1 on the first command that fails or prints other than the README says.
 """
 import os
-import re
 import shlex
 import shutil
 import subprocess

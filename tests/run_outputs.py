@@ -1,5 +1,5 @@
 """The outputs of two runs compared (tests/mpi_ranks.py, tests/fault_injection.py): every CSV table
-byte for byte, summary.json value for value but the keys that describe the machine, and every
+and XDMF index byte for byte, summary.json value for value but the keys that describe the machine, and every
 dataset of the snapshots and the gas field."""
 import json
 import os
@@ -52,10 +52,10 @@ def snapshot_differences(d1, d2):
 
 
 def table_differences(ref, d, what, ignore=("restart_step",)):
-    """The CSV tables byte for byte and summary.json value for value (but `ignore` and the
-    machine's keys), each difference prefixed with `what`."""
+    """The CSV tables and the XDMF indexes byte for byte and summary.json value for value (but
+    `ignore` and the machine's keys), each difference prefixed with `what`."""
     bad = []
-    for t in sorted(n for n in os.listdir(ref) if n.endswith(".csv")):
+    for t in sorted(n for n in os.listdir(ref) if n.endswith((".csv", ".xdmf"))):
         other = os.path.join(d, t)
         if not os.path.exists(other):
             bad.append(f"{what}: {t} missing")

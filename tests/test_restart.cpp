@@ -119,6 +119,9 @@ TEST_CASE("A restart at the last step writes the run's outputs again, and past i
   s.steps = 50;
   s.warmup = 0.01;
   const RunResult whole = run(s);
+  const fs::path last_frame = root / "snapshots/particles_000050.h5";
+  REQUIRE(fs::exists(last_frame));
+  const auto written = fs::last_write_time(last_frame);
   // the final checkpoint of a run killed before its tables: a restart runs no step and reports
   // the whole run's statistics from it
   const RunResult again = run(s, root.string() + "/checkpoint.h5");
@@ -131,7 +134,8 @@ TEST_CASE("A restart at the last step writes the run's outputs again, and past i
     CHECK(again.zones[z].mean_vz == whole.zones[z].mean_vz);
   }
   CHECK(again.snapshots == 0);
-  CHECK(fs::exists(root / "snapshots/particles_000050.h5"));   // the first run's, kept
+  REQUIRE(fs::exists(last_frame));   // the first run's frame at the checkpoint's step, kept as it was
+  CHECK(fs::last_write_time(last_frame) == written);
   s.steps = 40;
   try {
     run(s, root.string() + "/checkpoint.h5");

@@ -288,7 +288,9 @@ void SnapshotSeries::resume(std::int64_t step) {
     const std::string rel = "snapshots/" + e.path().filename().string();
     const std::optional<std::int64_t> named = snapshot_step(rel);
     if (!named || *named > step) continue;   // later frames belong to the part this run redoes
+    // a kept frame is indexed from its attributes: a damaged one is refused, not indexed wrong
     const H5In in(e.path().string());
+    in.verify();
     if (rel.rfind("snapshots/particles_", 0) == 0) {
       particles_.push_back({in.attribute_int("step"), in.attribute_double("time"), in.extent("particles/x"), rel});
     } else {
