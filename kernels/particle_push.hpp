@@ -93,9 +93,10 @@ KOKKOS_INLINE_FUNCTION bool back_onto_held_wall(const Bed& bed, Vec3<Real> x, Re
 // wall of radius R it is -|v_t|^2/R (the wall must push the particle round: it is pressed on,
 // and rubs, by v_t^2/R more); on a convex one +|v_t|^2/R. Estimated from the normal a distance
 // h ahead; 0 where the normal turns by more than ~25 degrees over h (an edge, another face).
-// The normal is read h/2 nearer the wall, on the same normal line (an exact distance keeps its
-// gradient along it): in a corner the point h ahead can be nearer the other wall, whose normal
-// zeroed the estimate (fast slides in the gap under the tube then bounced: docs/physics.md 4.7).
+// The normal is read h/2 nearer the wall (on that level set the estimate is 1/(R -+ h/2) for
+// 1/R): in a corner the point h ahead can be nearer the other wall, whose normal zeroed the
+// estimate (fast slides in the gap under the tube then bounced: docs/physics.md 4.7). On a
+// baked SDF with cells wider than h the estimate is noisy (the same section).
 template <class Bed, class Real>
 KOKKOS_INLINE_FUNCTION Real curvature_forcing(const Bed& bed, const Vec3<Real>& x, const Vec3<Real>& n,
                                               const Vec3<Real>& v, Real h) {

@@ -21,6 +21,7 @@ import subprocess
 import sys
 
 from run_outputs import snapshot_differences, table_differences
+from sanitizer_env import mpi_rank_env
 
 TIMEOUT = 600
 
@@ -34,6 +35,8 @@ def mpiexec(mpi, ranks):
 
 def run(cmd, threads):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false")
+    if os.path.basename(cmd[0]) in ("mpiexec", "mpirun"):
+        env = mpi_rank_env(env)
     return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=TIMEOUT)
 
 

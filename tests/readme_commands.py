@@ -27,6 +27,8 @@ import subprocess
 import sys
 import tomllib
 
+from sanitizer_env import mpi_rank_env
+
 CLI = "build/release/bin/spoutflow"
 
 
@@ -101,7 +103,7 @@ def built_with_mpi():
 
 
 def run(argv):
-    env = dict(os.environ, OMP_NUM_THREADS="1") if argv[0] == "mpiexec" else None
+    env = mpi_rank_env(dict(os.environ, OMP_NUM_THREADS="1")) if argv[0] == "mpiexec" else None
     r = subprocess.run(argv, capture_output=True, text=True, timeout=300, env=env)
     return r.returncode, r.stdout, r.stderr
 
