@@ -11,6 +11,17 @@ cd "$(dirname "$0")/.."
 kokkos_prefix="$(tools/bootstrap.sh)"
 cmake --preset debug -DKokkos_ROOT="$kokkos_prefix" > build-debug-configure.log 2>&1 || { cat build-debug-configure.log >&2; exit 1; }
 rm -f build-debug-configure.log
+# The AddressSanitizer of Debian's GCC 12 may fail to map its shadow memory under more than 28
+# bits of mmap randomisation (some recent kernels default to 32): lower it where we may (root).
+rnd=/proc/sys/vm/mmap_rnd_bits
+if [ -r "$rnd" ] && [ "$(cat "$rnd")" -gt 28 ]; then
+  if [ -w "$rnd" ]; then
+    echo "[sanitize] vm.mmap_rnd_bits $(cat "$rnd") -> 28 for AddressSanitizer" >&2
+    echo 28 > "$rnd"
+  else
+    echo "[sanitize] vm.mmap_rnd_bits is $(cat "$rnd") (> 28) and not writable here: AddressSanitizer may fail to start" >&2
+  fi
+fi
 # the engine, the CLI, the tests and the benchmarks (perf.* checks their command lines)
 cmake --build --preset debug
 if [ "${1:-}" = "--all" ]; then
