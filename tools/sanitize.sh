@@ -15,11 +15,11 @@ rm -f build-debug-configure.log
 # bits of mmap randomisation (some recent kernels default to 32): lower it where we may (root).
 rnd=/proc/sys/vm/mmap_rnd_bits
 if [ -r "$rnd" ] && [ "$(cat "$rnd")" -gt 28 ]; then
-  if [ -w "$rnd" ]; then
-    echo "[sanitize] vm.mmap_rnd_bits $(cat "$rnd") -> 28 for AddressSanitizer" >&2
-    echo 28 > "$rnd"
+  was="$(cat "$rnd")"
+  if { echo 28 > "$rnd"; } 2>/dev/null; then
+    echo "[sanitize] vm.mmap_rnd_bits $was -> 28 for AddressSanitizer" >&2
   else
-    echo "[sanitize] vm.mmap_rnd_bits is $(cat "$rnd") (> 28) and not writable here: AddressSanitizer may fail to start" >&2
+    echo "[sanitize] vm.mmap_rnd_bits is $was (> 28) and cannot be lowered here: AddressSanitizer may fail to start" >&2
   fi
 fi
 # the engine, the CLI, the tests and the benchmarks (perf.* checks their command lines)
