@@ -285,7 +285,8 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         // A contact slower than the rest threshold against a normal forcing into the wall (the
         // wall's curvature included) is resting or sliding, not an impact (no Zeno bouncing): the
         // same physical speed in float and double.
-        const Real fn = dot(lambda * (u - va) + P.accel, hit.n) + curvature_forcing(bed, xs, hit.n, va, r);   // same ODE for every integrator
+        const Real curv_in = curvature_forcing(bed, xs, hit.n, va, r);
+        const Real fn = dot(lambda * (u - va) + P.accel, hit.n) + curv_in;   // same ODE for every integrator
         const bool resting_in = vn >= Real(0) || (fn < Real(0) && -vn <= rest_threshold(P.rest_speed, fn));
         Vec3<Real> vnew = va;
         if (!resting_in) {
@@ -300,7 +301,8 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         }
         seg = Segment(xs, vnew, u, P.accel, lambda);
         const Real vn_out = dot(vnew, hit.n);
-        const Real curv_out = curvature_forcing(bed, xs, hit.n, vnew, r);
+        // resting: no rebound, vnew is va, and so is its curvature term
+        const Real curv_out = resting_in ? curv_in : curvature_forcing(bed, xs, hit.n, vnew, r);
         const Real fn_out = seg.normal_forcing(hit.n) + curv_out;
         const bool again = resting_in && held;   // still held: a re-contact, bounded by max_trace alone
         if (resting_in || (fn_out < Real(0) && vn_out <= rest_threshold(P.rest_speed, fn_out))) {
