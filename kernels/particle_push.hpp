@@ -67,25 +67,31 @@ namespace push_detail {
 // point x with clearance g < 0, at most `depth` inside the held wall (normal within ~8 degrees
 // of n1 or n2, the walls it is held on), is moved to xp with clearance gp >= 0, h the wall first
 // met; two passes because a crease has two walls. Anything else (a new wall, a deep dip) is
-// located by bisection instead.
+// located by bisection instead. A shallow dip into a wall not held (`other_wall`, h that wall)
+// tells the bisection which wall the path enters: sliding into a corner, the held wall can be
+// the nearest at every point the bisection tries, and the corner's second wall is then never met.
+enum class Rejoin { on_wall, too_deep, other_wall };
 template <class Bed, class Real>
-KOKKOS_INLINE_FUNCTION bool back_onto_held_wall(const Bed& bed, Vec3<Real> x, Real g, Real r, Real tol, Real depth,
-                                                const Vec3<Real>& n1, const Vec3<Real>& n2, SdfHit<Real>& h,
-                                                Vec3<Real>& xp, Real& gp) {
+KOKKOS_INLINE_FUNCTION Rejoin back_onto_held_wall(const Bed& bed, Vec3<Real> x, Real g, Real r, Real tol, Real depth,
+                                                  const Vec3<Real>& n1, const Vec3<Real>& n2, SdfHit<Real>& h,
+                                                  Vec3<Real>& xp, Real& gp) {
   for (int pass = 0; pass < 2; ++pass) {
-    if (-g > depth) return false;
+    if (-g > depth) return Rejoin::too_deep;
     const SdfHit<Real> hk = bed.query(x);
-    if (dot(hk.n, n1) < Real(0.99) && dot(hk.n, n2) < Real(0.99)) return false;
+    if (dot(hk.n, n1) < Real(0.99) && dot(hk.n, n2) < Real(0.99)) {
+      h = hk;
+      return Rejoin::other_wall;
+    }
     if (pass == 0) h = hk;
     x = x + hk.n * (Real(0.5) * tol - g);
     g = bed.phi(x) - r;
     if (g >= Real(0)) {
       xp = x;
       gp = g;
-      return true;
+      return Rejoin::on_wall;
     }
   }
-  return false;
+  return Rejoin::too_deep;
 }
 
 // What following a curved wall adds to the normal forcing of a particle moving along it at v:
@@ -238,8 +244,11 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         // normal: against it a slide at v on a wall of radius R dips at v^2 adv/(v_max R) from the
         // curvature alone (7.5 m/s on the vessel would exceed the rest speed, stalling the slide).
         const Vec3<Real> v_dip = seg.velocity(t1);
-        if (held && -dot(v_dip, n_held) <= P.rest_speed && (!creased || -dot(v_dip, n_crease) <= P.rest_speed) &&
-            back_onto_held_wall(bed, x1, g1, r, tol, Real(0.1) * min_adv, n_held, creased ? n_crease : n_held, on, xp, gp)) {
+        const Rejoin rejoin =
+            held && -dot(v_dip, n_held) <= P.rest_speed && (!creased || -dot(v_dip, n_crease) <= P.rest_speed)
+                ? back_onto_held_wall(bed, x1, g1, r, tol, Real(0.1) * min_adv, n_held, creased ? n_crease : n_held, on, xp, gp)
+                : Rejoin::too_deep;
+        if (rejoin == Rejoin::on_wall) {
           const Real fn_dip = dot(lambda * (u - v_dip) + P.accel, on.n);
           const Vec3<Real> v1 = turned_along_wall(v_dip, on.n, fn_dip, dot(xp - x1, on.n));
           if (Rotation) spin.w0 = spin.at(t1, v1);
@@ -275,6 +284,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
           // held one restarted the same slide at the same point until the trace budget ran out.
           const SdfHit<Real> deep = bed.query(x1);
           if (dot(deep.n, n_held) < Real(0.99)) hit = deep;
+          else if (rejoin == Rejoin::other_wall) hit = on;   // off the held wall, still in the other
         }
         const Vec3<Real> va = seg.velocity(ta);
         const Real vn = dot(va, hit.n);

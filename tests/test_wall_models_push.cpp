@@ -630,6 +630,43 @@ TEST_CASE("a fast slide round the vessel wall ends its chord bounces at the rest
   CHECK(slide(float(0)) == expect);
 }
 
+TEST_CASE("a fast slide round the vessel-distributor corner stays in the crease: no impact, no truncated step",
+          "[impact][contact][float]") {
+  // Gravity holds the core on the distributor, the turn of the vessel wall (v^2/rho = 8400 m/s^2
+  // at 25 m/s) on the vessel: it slides round the corner's circle, frictionless (e_t = 1), at its
+  // launch speed. It starts nearer the vessel (tol/2 against tol), so it is held on the vessel
+  // alone and falls onto the distributor within its first advances; put back onto the vessel it
+  // is then still in the distributor, which must make the crease. Before it did, the slide
+  // restarted on the vessel at the same point and stalled with every step truncated (double:
+  // 0.1 mm in 40 steps), or broke into grazing impacts (float).
+  const double d = 1e-3, r = 0.5 * d, rho = 0.075 - r, vt = 25.0, dt = 5e-4;
+  auto slide = [&](auto real) {
+    using Real = decltype(real);
+    const SpoutBed<Real> bed{SpoutBedParams{}};
+    const QuiescentGas<Real> gas;
+    const auto walls = uniform_walls<Real>(0.7, 1.0);
+    const double tol = double(default_contact_tol<Real>()) * r;
+    ParticleStore<Real> p(1);
+    load(p, std::vector<HostParticle<Real>>{{{Real(rho - 0.5 * tol), Real(0), Real(r + tol)}, {Real(0), Real(vt), Real(0)}, Real(d)}});
+    const auto prm = params<Real>(dt, {0, 0, -g_acc});
+    std::int64_t truncated = 0;
+    for (int s = 0; s < 40; ++s) truncated += push_particles(Exec(), p, bed, gas, DragNone{}, IntegratorExponential{}, walls, prm).v[tally::truncated];
+    const auto st = read(p);
+    const Vec3<double> x{double(st.p[0].x.x), double(st.p[0].x.y), double(st.p[0].x.z)};
+    const Vec3<double> v{double(st.p[0].v.x), double(st.p[0].v.y), double(st.p[0].v.z)};
+    INFO((sizeof(Real) == 4 ? "float" : "double") << ": x " << x.x << " " << x.y << " " << x.z << ", v " << v.x << " " << v.y << " " << v.z);
+    CHECK(st.impacts[0] == 0);
+    CHECK(truncated == 0);
+    CHECK(std::hypot(x.x, x.y) == Approx(rho).margin(2 * tol));   // on the vessel wall
+    CHECK(x.z == Approx(r).margin(2 * tol));                       // and on the distributor
+    CHECK(norm(v) == Approx(vt).epsilon(1e-3));
+    const double turned = std::fmod(vt * 40 * dt / rho, 2 * M_PI);   // 40 steps: 0.5 m round the corner
+    CHECK(std::atan2(x.y, x.x) == Approx(turned).margin(0.01));
+  };
+  slide(double(0));
+  slide(float(0));
+}
+
 TEST_CASE("float and double: the same impacts per particle on the distributor and the same zone velocities",
           "[impact][contact][float]") {
   // The flagship with the analytic gas, 3000 cores for 0.75 s (0.25 s warm-up), in each precision.
