@@ -60,6 +60,10 @@ struct BakedBed {
     return {phi, n, wall};
   }
   KOKKOS_INLINE_FUNCTION Real phi(const Vec3<Real>& p) const { return query(p).phi; }
+  // The interpolant's tangential gradient jumps at cell faces, so the turn of its normal over a
+  // distance L is read with an error of about h/(2L) of the true turn (sd, the vessel wall at
+  // 1 mm cells: 1.1 at L = r = 0.5 mm, 0.13 at 4 cells; tests/test_wall_models_push.cpp).
+  KOKKOS_INLINE_FUNCTION Real curvature_probe(Real r) const { return kmath::max(r, Real(4) * h); }
   KOKKOS_INLINE_FUNCTION int zone(const Vec3<Real>& p) const { return analytic.zone(p); }
 
   static constexpr std::size_t bytes_per_node() { return sizeof(float) + sizeof(std::uint8_t); }

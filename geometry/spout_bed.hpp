@@ -84,6 +84,9 @@ struct SpoutBed {
     return csg_complement(gas_as_solid);
   }
   KOKKOS_FORCEINLINE_FUNCTION Real phi(const Vec3<Real>& p) const { return query(p).phi; }
+  // How far ahead along a slide the push reads the wall's normal to estimate its turn
+  // (particle_push.hpp curvature_forcing): exact normals need no more than the particle's radius.
+  KOKKOS_INLINE_FUNCTION Real curvature_probe(Real r) const { return r; }
 
   KOKKOS_INLINE_FUNCTION int zone(const Vec3<Real>& p) const {
     if (p.z > tube.z1) return zone_fountain;

@@ -98,19 +98,20 @@ KOKKOS_INLINE_FUNCTION Rejoin back_onto_held_wall(const Bed& bed, Vec3<Real> x, 
 // |v_t|^2 (dn/ds . e), e = v_t/|v_t|, the turn of the wall normal along the slide. On a concave
 // wall of radius R it is -|v_t|^2/R (the wall must push the particle round: it is pressed on,
 // and rubs, by v_t^2/R more); on a convex one +|v_t|^2/R. Estimated from the normal a distance
-// h ahead; 0 where the normal turns by more than ~25 degrees over h (an edge, another face).
-// The normal is read h/2 nearer the wall (on that level set the estimate is 1/(R -+ h/2) for
-// 1/R): in a corner the point h ahead can be nearer the other wall, whose normal zeroed the
-// estimate (fast slides in the gap under the tube then bounced: docs/physics.md 4.7). On a
-// baked SDF with cells wider than h the estimate is noisy (the same section).
+// L = bed.curvature_probe(r) ahead (r on an exact SDF; max(r, 4 cells) on a baked one, whose
+// normal is noisy over less); 0 where the normal turns by more than ~25 degrees over L (an edge,
+// another face). The normal is read r/2 nearer the wall (at L = r the estimate is 1/(R -+ r/2)
+// for 1/R): in a corner the point ahead can be nearer the other wall, whose normal zeroed the
+// estimate (fast slides in the gap under the tube then bounced: docs/physics.md 4.7).
 template <class Bed, class Real>
 KOKKOS_INLINE_FUNCTION Real curvature_forcing(const Bed& bed, const Vec3<Real>& x, const Vec3<Real>& n,
-                                              const Vec3<Real>& v, Real h) {
+                                              const Vec3<Real>& v, Real r) {
   const Vec3<Real> vt = v - n * dot(v, n);
   const Real s2 = dot(vt, vt);
   if (!(s2 > Real(0))) return Real(0);
   const Vec3<Real> e = vt * (Real(1) / kmath::sqrt(s2));
-  const Vec3<Real> n2 = bed.query(x + e * h - n * (Real(0.5) * h)).n;
+  const Real h = bed.curvature_probe(r);
+  const Vec3<Real> n2 = bed.query(x + e * h - n * (Real(0.5) * r)).n;
   if (dot(n2, n) < Real(0.9)) return Real(0);
   return s2 * dot(n2 - n, e) / h;
 }

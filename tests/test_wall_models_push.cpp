@@ -6,9 +6,11 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 
 #include "push_harness.hpp"
 #include "scene.hpp"
+#include "sdf_grid.hpp"
 #include "simulation.hpp"
 #include "zone_statistics.hpp"
 
@@ -665,6 +667,43 @@ TEST_CASE("a fast slide round the vessel-distributor corner stays in the crease:
   };
   slide(double(0));
   slide(float(0));
+}
+
+TEST_CASE("a slide's curvature term on the baked SDF: v^2/R of the vessel wall to within 25 % at 9 points in 10",
+          "[contact][sdf]") {
+  // A core on the vessel wall (its centre at rho = R - r) moving at 25 m/s along the wall at a
+  // random angle to the azimuth: the wall turns its path by v_az^2/R (R = 75 mm), which the push
+  // reads from the SDF normal ahead of the core. Exact on the analytic SDF (about 1/(R - r/2) for
+  // 1/R, the geometry of the probe point below);
+  // on the trilinear baked one the normal's tangential gradient jumps at cell faces, so over the
+  // core's radius (0.5 mm, half a cell) 6 % of the estimates fell within 25 % (median 0.53,
+  // 5 % below -0.06) and a fast slide's rest threshold was a coin toss.
+  const double R = 0.075, r = 0.5e-3, v = 25.0;
+  const SpoutBedParams g;
+  const SpoutBed<double> exact(g);
+  const auto baked = bake_spout_bed<double, Kokkos::DefaultHostExecutionSpace>(g, 1e-3);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int n = 0, within = 0;
+  double worst_exact = 0, sum = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double th = 2 * M_PI * U(rng), z = 0.25 + 0.25 * U(rng), a = (M_PI / 2.5) * U(rng);   // cos a > 0.3
+    const Vec3<double> x{(R - r) * std::cos(th), (R - r) * std::sin(th), z};
+    const Vec3<double> vel = Vec3<double>{-std::sin(th), std::cos(th), 0.0} * (v * std::cos(a)) + Vec3<double>{0, 0, v * std::sin(a)};
+    const double expect = -std::pow(v * std::cos(a), 2) / R;
+    const double c_exact = push_detail::curvature_forcing(exact, x, exact.query(x).n, vel, r);
+    // the normal read r ahead along the tangent, r/2 nearer the wall: turned by atan(r cos a / (R - r/2))
+    const double turn = std::sin(std::atan(r * std::cos(a) / (R - 0.5 * r))) / (r * std::cos(a));
+    worst_exact = std::max(worst_exact, std::abs(c_exact / expect - R * turn));
+    const double ratio = push_detail::curvature_forcing(baked, x, baked.query(x).n, vel, r) / expect;
+    ++n;
+    within += std::abs(ratio - 1) < 0.25;
+    sum += ratio;
+  }
+  INFO("baked: " << within << " of " << n << " within 25 %, mean ratio " << sum / n);
+  CHECK(worst_exact < 1e-9);
+  CHECK(within >= 0.9 * n);
+  CHECK(sum / n == Approx(1.0).margin(0.02));   // unbiased
 }
 
 TEST_CASE("float and double: the same impacts per particle on the distributor and the same zone velocities",
