@@ -7,8 +7,8 @@ analytic gas; each run must end with every particle active (none lost, none in t
 fate), zero particles inside a wall, and its truncated particle-steps (the impact and phi budget
 of one particle-step ran out, docs/physics.md 4.8) counted against the path a particle travels in
 a step. Then the energy check: e_n = e_t = 1 on every wall, no gas force (drag "none") and no
-gravity, float and double: each particle's speed after >= 10^6 impacts against its 50 m/s at
-injection (the particle snapshot at the end).
+gravity, float and double: each particle's speed at the end (the particle snapshot) against its
+50 m/s at injection, over >= 10^6 impacts in all (about 400 per particle at the defaults).
 
   perf/soak.sh [--cli build/release/bin/spoutflow] [--out DIR] [--particles N] [--steps S]
                [--energy-particles N] [--energy-steps S] [--quick]
