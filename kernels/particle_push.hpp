@@ -70,11 +70,15 @@ namespace push_detail {
 // located by bisection instead. A shallow dip into a wall not held (`other_wall`, h that wall)
 // tells the bisection which wall the path enters: sliding into a corner, the held wall can be
 // the nearest at every point the bisection tries, and the corner's second wall is then never met.
+// The second move is divided by the slope the first one measured (clamped to [0.5, 1]): on a
+// baked SDF the trilinear phi's gradient is 0.77-1.00 long near a corner, and moves that assumed
+// 1 left dips deeper than ~34 tol in the wall, so corner particles stalled (perf/RESULTS.md 19).
 enum class Rejoin { on_wall, too_deep, other_wall };
 template <class Bed, class Real>
 KOKKOS_INLINE_FUNCTION Rejoin back_onto_held_wall(const Bed& bed, Vec3<Real> x, Real g, Real r, Real tol, Real depth,
                                                   const Vec3<Real>& n1, const Vec3<Real>& n2, SdfHit<Real>& h,
                                                   Vec3<Real>& xp, Real& gp) {
+  Real slope = Real(1);
   for (int pass = 0; pass < 2; ++pass) {
     if (-g > depth) return Rejoin::too_deep;
     const SdfHit<Real> hk = bed.query(x);
@@ -83,8 +87,11 @@ KOKKOS_INLINE_FUNCTION Rejoin back_onto_held_wall(const Bed& bed, Vec3<Real> x, 
       return Rejoin::other_wall;
     }
     if (pass == 0) h = hk;
-    x = x + hk.n * (Real(0.5) * tol - g);
-    g = bed.phi(x) - r;
+    const Real move = (Real(0.5) * tol - g) / slope;
+    x = x + hk.n * move;
+    const Real g_new = bed.phi(x) - r;
+    if (pass == 0) slope = kmath::min(Real(1), kmath::max(Real(0.5), (g_new - g) / move));
+    g = g_new;
     if (g >= Real(0)) {
       xp = x;
       gp = g;

@@ -752,3 +752,34 @@ TEST_CASE("float and double: the same impacts per particle on the distributor an
     CHECK(std::abs(za.mean_vz - zb.mean_vz) < 4 * se);
   }
 }
+
+TEST_CASE("cores at rest in the vessel-distributor corner of the baked SDF slide on: almost no truncated step",
+          "[impact][contact][baked]") {
+  // 200 cores placed at rest in the corner (r 72-74.5 mm, z 0-2.5 mm), grant-tabakoff walls,
+  // 200 steps of 50 ms in double on the baked SDF. There the trilinear phi's gradient is
+  // 0.77-1.00 long; the slide rule's put-back moved a dipped core by (tol/2 - g) as if it were 1,
+  // failed for nearly every dip deeper than ~34 tol (17 nm in double), and the bisection left the
+  // core at clearance ~0: each re-contact advanced a nanometre, the cores stalled and 16.9 % of
+  // the particle-steps were truncated (perf/RESULTS.md 19). With the put-back divided by the
+  // slope its first move measured: 9 of 40 000. Bound: 1e-3, 170 times below the stall.
+  std::vector<std::string> set = {"run.dt=0.05", "run.sample_interval=0.05", "statistics.series_interval=0.05",
+                                  "run.warmup=0", "geometry.sdf=\"baked\"", "output.checkpoint=\"none\"",
+                                  "injection.region=\"cylinder\"", "injection.r_min=0.072", "injection.r_max=0.0745",
+                                  "injection.z_min=0", "injection.z_max=0.0025", "injection.velocity=[0.0, 0.0, 0.0]"};
+  for (const char* w : {"vessel", "tube_inner", "tube_outer", "tube_rims", "distributor", "top"})
+    set.push_back(std::string("walls.") + w + ".model=\"grant-tabakoff\"");
+  Scene s = load_scene(std::string(SPOUTFLOW_SOURCE_DIR) + "/scenes/wurster_analytic.toml", set);
+  s.precision = Precision::float64;
+  s.count = 200;
+  s.steps = 200;
+  s.output_dir = "test-baked-corner";
+  validate_scene(s);
+  RunOptions o;
+  o.quiet = true;
+  const RunResult res = run_scene(s, o);
+  INFO("truncated " << res.truncated_steps << " of " << res.particles * res.steps << ", resting contacts "
+                    << res.resting_contacts << ", impacts " << res.impacts);
+  REQUIRE(res.errors == 0);
+  CHECK(res.wall_violations == 0);
+  CHECK(double(res.truncated_steps) < 1e-3 * double(res.particles * res.steps));
+}
