@@ -70,9 +70,11 @@ namespace push_detail {
 // located by bisection instead. A shallow dip into a wall not held (`other_wall`, h that wall)
 // tells the bisection which wall the path enters: sliding into a corner, the held wall can be
 // the nearest at every point the bisection tries, and the corner's second wall is then never met.
-// The second move is divided by the slope the first one measured (clamped to [0.5, 1]): on a
-// baked SDF the trilinear phi's gradient is 0.77-1.00 long near a corner, and moves that assumed
-// 1 left dips deeper than ~34 tol in the wall, so corner particles stalled (perf/RESULTS.md 19).
+// The second move is divided by the slope the first one measured (clamped to [0.25, 1]): on a
+// baked SDF the trilinear phi's gradient is shorter than 1 near a corner (0.77-1.00 at 1 mm
+// cells, down to 0.25 at 0.5 mm, where a core resting in the corner has its centre on the ridge
+// of the exact phi), and moves that assumed 1 left dips deeper than ~34 tol in the wall, so
+// corner particles stalled (perf/RESULTS.md 19).
 enum class Rejoin { on_wall, too_deep, other_wall };
 template <class Bed, class Real>
 KOKKOS_INLINE_FUNCTION Rejoin back_onto_held_wall(const Bed& bed, Vec3<Real> x, Real g, Real r, Real tol, Real depth,
@@ -90,7 +92,7 @@ KOKKOS_INLINE_FUNCTION Rejoin back_onto_held_wall(const Bed& bed, Vec3<Real> x, 
     const Real move = (Real(0.5) * tol - g) / slope;
     x = x + hk.n * move;
     const Real g_new = bed.phi(x) - r;
-    if (pass == 0) slope = kmath::min(Real(1), kmath::max(Real(0.5), (g_new - g) / move));
+    if (pass == 0) slope = kmath::min(Real(1), kmath::max(Real(0.25), (g_new - g) / move));
     g = g_new;
     if (g >= Real(0)) {
       xp = x;
