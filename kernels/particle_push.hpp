@@ -71,10 +71,12 @@ namespace push_detail {
 // tells the bisection which wall the path enters: sliding into a corner, the held wall can be
 // the nearest at every point the bisection tries, and the corner's second wall is then never met.
 // The second move is divided by the slope the first one measured (clamped to [0.25, 1]): on a
-// baked SDF the trilinear phi's gradient is shorter than 1 near a corner (0.77-1.00 at 1 mm
-// cells, down to 0.25 at 0.5 mm, where a core resting in the corner has its centre on the ridge
-// of the exact phi), and moves that assumed 1 left dips deeper than ~34 tol in the wall, so
-// corner particles stalled (perf/RESULTS.md 19).
+// baked SDF the trilinear phi's gradient is other than 1 near a corner (0.7-1.1 at 1 mm
+// cells, 0.2-1.0 at 0.5 mm, where a core resting in the corner has its centre near the ridge of
+// the exact phi), and moves that assumed 1 left dips deeper than ~34 tol in the wall, so corner
+// particles stalled (perf/RESULTS.md 19). The bound 0.25 caps the second move at 4x: in a
+// crease, where the first move lifted the core off one wall only, the measured slope is not a
+// gradient and can be near 0.
 enum class Rejoin { on_wall, too_deep, other_wall };
 template <class Bed, class Real>
 KOKKOS_INLINE_FUNCTION Rejoin back_onto_held_wall(const Bed& bed, Vec3<Real> x, Real g, Real r, Real tol, Real depth,
