@@ -1,4 +1,4 @@
-// particle_push.hpp: one time step for every particle: gas sampling, drag and body force,
+// particle_push.hpp: one time step for every particle: gas sampling, drag, lift and body force,
 // integration along the analytic segment, and wall impacts found on the path itself.
 //
 // Impact detection (docs/physics.md 4.6, 8.1): the step's path is sphere-traced against the
@@ -25,6 +25,7 @@
 #include "impact_statistics.hpp"
 #include "int_sum_reducer.hpp"
 #include "integrators.hpp"
+#include "lift_forces.hpp"
 #include "particle_store.hpp"
 #include "spout_bed.hpp"
 
@@ -175,7 +176,10 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
     const Real d = dia(i), r = Real(0.5) * d;
     Vec3<Real> xs{x(i), y(i), z(i)};
     Vec3<Real> v{vx(i), vy(i), vz(i)};
-    Vec3<Real> u = gas.velocity(xs);
+    // With lift, the gas's vorticity from the same gather (lift_forces.hpp).
+    Vec3<Real> u, curl_u{Real(0), Real(0), Real(0)};
+    if constexpr (lift_of<Drag>::on) u = gas.velocity_and_vorticity(xs, curl_u);
+    else u = gas.velocity(xs);
     const Real inv_tau_p = mu18 / (P.particle_density * d * d);
     Real lambda = drag.rate(norm(u - v), d, inv_tau_p, P.fluid);
     if constexpr (Integrator::midpoint) {
@@ -185,6 +189,10 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
       u = gas.velocity(xm);
       lambda = drag.rate(norm(u - half.velocity(Real(0.5) * P.dt)), d, inv_tau_p, P.fluid);
     }
+    // Body acceleration of the step: gravity with buoyancy, and the lift when the drag law
+    // carries one (lift_forces.hpp), from the slip and the gas vorticity at the step's start.
+    Vec3<Real> accel = P.accel;
+    if constexpr (lift_of<Drag>::on) accel += drag.lift.acceleration(u - v, curl_u, d, P.particle_density, P.fluid);
     // Spin relaxes by the Stokes torque T = pi mu d^3 (Omega_f - omega) (docs/physics.md 3.5, low Re_r),
     // i.e. at the rate (10/3)/tau_p; the analytic fields carry no vorticity (Omega_f = 0).
     // spin.w0 is omega at the start of the current segment; spin.at(t, v) is omega along it.
@@ -195,7 +203,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
       spin.inv_r = Real(1) / r;
     }
 
-    Segment seg(xs, v, u, P.accel, lambda);
+    Segment seg(xs, v, u, accel, lambda);
     Real remaining = P.dt;   // length of the current segment
     Real ts = 0;             // time reached on it
     Vec3<Real> xend, vend;
@@ -231,7 +239,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         const Real curv = curvature_forcing(bed, xs, hit.n, v, r);
         const Real fn = seg.normal_forcing(hit.n) + curv;
         if (fn < Real(0) && kmath::abs(vn) <= rest_threshold(P.rest_speed, fn)) {
-          seg = contact_segment<Rotation, Segment>(xs, v, hit.n, u, P.accel, lambda, W.contact_friction(hit.face),
+          seg = contact_segment<Rotation, Segment>(xs, v, hit.n, u, accel, lambda, W.contact_friction(hit.face),
                                                    curv, remaining, spin);
           ++n_rest;
           vmax = seg.max_speed(remaining);
@@ -261,14 +269,14 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
                 ? back_onto_held_wall(bed, x1, g1, r, tol, Real(0.1) * min_adv, n_held, creased ? n_crease : n_held, on, xp, gp)
                 : Rejoin::too_deep;
         if (rejoin == Rejoin::on_wall) {
-          const Real fn_dip = dot(lambda * (u - v_dip) + P.accel, on.n);
+          const Real fn_dip = dot(lambda * (u - v_dip) + accel, on.n);
           const Vec3<Real> v1 = turned_along_wall(v_dip, on.n, fn_dip, dot(xp - x1, on.n));
           if (Rotation) spin.w0 = spin.at(t1, v1);
           remaining -= t1;
           ts = Real(0);
           xs = xp;
           g = gp;
-          seg = contact_segment<Rotation, Segment>(xs, v1, on.n, u, P.accel, lambda, W.contact_friction(on.face),
+          seg = contact_segment<Rotation, Segment>(xs, v1, on.n, u, accel, lambda, W.contact_friction(on.face),
                                                    curvature_forcing(bed, xs, on.n, v1, r), remaining, spin);
           if (creased) {
             const Vec3<Real> other = dot(on.n, n_held) < dot(on.n, n_crease) ? n_held : n_crease;
@@ -308,7 +316,7 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
         // wall's curvature included) is resting or sliding, not an impact (no Zeno bouncing): the
         // same physical speed in float and double.
         const Real curv_in = curvature_forcing(bed, xs, hit.n, va, r);
-        const Real fn = dot(lambda * (u - va) + P.accel, hit.n) + curv_in;   // same ODE for every integrator
+        const Real fn = dot(lambda * (u - va) + accel, hit.n) + curv_in;   // same ODE for every integrator
         const bool resting_in = vn >= Real(0) || (fn < Real(0) && -vn <= rest_threshold(P.rest_speed, fn));
         Vec3<Real> vnew = va;
         if (!resting_in) {
@@ -321,14 +329,14 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
           impacts(i) += 1;
           last_wall(i) = std::uint8_t(hit.face);
         }
-        seg = Segment(xs, vnew, u, P.accel, lambda);
+        seg = Segment(xs, vnew, u, accel, lambda);
         const Real vn_out = dot(vnew, hit.n);
         // resting: no rebound, vnew is va, and so is its curvature term
         const Real curv_out = resting_in ? curv_in : curvature_forcing(bed, xs, hit.n, vnew, r);
         const Real fn_out = seg.normal_forcing(hit.n) + curv_out;
         const bool again = resting_in && held;   // still held: a re-contact, bounded by max_trace alone
         if (resting_in || (fn_out < Real(0) && vn_out <= rest_threshold(P.rest_speed, fn_out))) {
-          seg = contact_segment<Rotation, Segment>(xs, vnew, hit.n, u, P.accel, lambda, W.contact_friction(hit.face),
+          seg = contact_segment<Rotation, Segment>(xs, vnew, hit.n, u, accel, lambda, W.contact_friction(hit.face),
                                                    curv_out, remaining, spin);
           creased = again && dot(hit.n, n_held) < Real(0.99);
           if (creased) {

@@ -115,6 +115,10 @@ def main():
     for model in models:
         text = base + f'[walls.default]\nmodel = "{model}"\n[walls.distributor]\nmodel = "{model}"\n' + frozen
         model_rows.append((model, metrics(run(args.cli, text, os.path.join(args.work, "model-" + model), args))))
+    # forces beyond drag and gravity (physics, like the wall models: the change is the force's effect)
+    forces = [("Saffman-Mei shear lift", '[forces]\nlift = "saffman-mei"\n')]
+    force_rows = [(name, metrics(run(args.cli, base + knob + frozen, os.path.join(args.work, "force-" + name.split()[0]), args)))
+                  for name, knob in forces]
     wall = time.time() - t0
 
     def line(name, m):
@@ -141,6 +145,8 @@ def main():
     md += [line(n, m) for n, m in rows]
     md += ["", "## Wall-impact models (physics, not fidelity: the change is the model's effect, not an error)", "", head]
     md += [line(n, m) for n, m in model_rows]
+    md += ["", "## Forces (physics, not fidelity: the change is the force's effect, with its cost)", "", head]
+    md += [line(n, m) for n, m in force_rows]
     floor = max(rel(N["tube"], R["tube"]), 1e-9)
     ok = [(n, m) for n, m in rows if rel(m["tube"], R["tube"]) <= 2 * floor and m["inside"] == 0 and m["errors"] == 0]
     best = min(ok, key=lambda r: r[1]["wall"]) if ok else None

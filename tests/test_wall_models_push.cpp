@@ -766,8 +766,7 @@ TEST_CASE("cores at rest in the vessel-distributor corner of the baked SDF slide
                                   "run.warmup=0", "geometry.sdf=\"baked\"", "output.checkpoint=\"none\"",
                                   "injection.region=\"cylinder\"", "injection.r_min=0.072", "injection.r_max=0.0745",
                                   "injection.z_min=0", "injection.z_max=0.0025", "injection.velocity=[0.0, 0.0, 0.0]"};
-  for (const char* w : {"vessel", "tube_inner", "tube_outer", "tube_rims", "distributor", "top"})
-    set.push_back(std::string("walls.") + w + ".model=\"grant-tabakoff\"");
+  for (int k = 0; k < num_walls; ++k) set.push_back(std::string("walls.") + wall_name(k) + ".model=\"grant-tabakoff\"");
   Scene s = load_scene(std::string(SPOUTFLOW_SOURCE_DIR) + "/scenes/wurster_analytic.toml", set);
   s.precision = Precision::float64;
   s.count = 200;

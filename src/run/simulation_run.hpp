@@ -196,6 +196,7 @@ void finish_result(const Scene& s, const ParticleStore<Real>& p, const RunStatis
   res.precision = to_string(s.precision);
   res.integrator = Integrator::name;
   res.drag = Drag::name;
+  res.lift = lift_of<Drag>::name;
   res.gas = to_string(s.gas);
   res.walls = Walls::can_spin ? "models" : "fixed";
   res.rotation = rotation;
@@ -565,7 +566,11 @@ constexpr bool drag_for_comparison = drag_for_lattice<Drag> && !std::is_same_v<D
 template <class Real, class Drag, class Integrator, class Job, class Walls, class Bed>
 auto pick_gas(const Job& job, const Walls& walls, bool rot, const Bed& bed) {
   const Scene& s = job.scene;
-  if constexpr (drag_for_lattice<Drag>) {
+  if constexpr (lift_of<Drag>::on) {
+    // lift reads the gas vorticity: built for the trilinear lattice only (check_built_physics)
+    auto L = make_scene_lattice<Real, LatticeTrilinear>(s);
+    return job.template run<Real, Drag, Integrator>(walls, rot, bed, &L);
+  } else if constexpr (drag_for_lattice<Drag>) {
     if (s.gas == GasKind::lattice) {
       if (s.lattice.interpolation == GasInterpolation::nearest) {
         auto L = make_scene_lattice<Real, LatticeNearest>(s);
@@ -575,7 +580,8 @@ auto pick_gas(const Job& job, const Walls& walls, bool rot, const Bed& bed) {
       return job.template run<Real, Drag, Integrator>(walls, rot, bed, &L);
     }
   }
-  return job.template run<Real, Drag, Integrator>(walls, rot, bed, static_cast<NoLattice*>(nullptr));
+  if constexpr (!lift_of<Drag>::on)
+    return job.template run<Real, Drag, Integrator>(walls, rot, bed, static_cast<NoLattice*>(nullptr));
 }
 
 template <class Real, class Drag, class Integrator, class Job, class Walls>
@@ -619,7 +625,10 @@ auto pick_physics(const Job& job) {
     case DragKind::morsi_alexander: return pick_integrator<Real, DragMorsiAlexander>(job);
     case DragKind::sphere: return pick_integrator<Real, DragSphere>(job);
     case DragKind::haider_levenspiel: return pick_integrator<Real, DragHaiderLevenspiel>(job);
-    case DragKind::schiller_naumann: break;
+    case DragKind::schiller_naumann:
+      if (job.scene.lift == LiftKind::saffman_mei)
+        return pick_integrator<Real, WithLift<DragSchillerNaumann, LiftSaffmanMei>>(job);
+      break;
   }
   return pick_integrator<Real, DragSchillerNaumann>(job);
 }

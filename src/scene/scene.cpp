@@ -87,6 +87,13 @@ const char* to_string(GasKind k) {
   }
   return "?";
 }
+const char* to_string(LiftKind k) {
+  switch (k) {
+    case LiftKind::none: return "none";
+    case LiftKind::saffman_mei: return "saffman-mei";
+  }
+  return "?";
+}
 const char* to_string(Coupling k) {
   switch (k) {
     case Coupling::frozen: return "frozen";
@@ -664,6 +671,12 @@ const std::vector<Section>& schema() {
              real("gravity", between(0.0, 1000.0), "m/s^2", SCENE_FIELD(gravity))
                  .means("gravitational acceleration along -z (buoyancy included)"),
          }},
+        {"forces",
+         {
+             choice("lift", {LiftKind::none, LiftKind::saffman_mei}, SCENE_FIELD(lift))
+                 .means("shear lift (docs/physics.md 3.8): none, or saffman-mei (Saffman 1965 with Mei's 1992 "
+                        "finite-Re_p correction) from the lattice gas's vorticity"),
+         }},
         {"injection",
          {
              choice("region", {RegionKind::annulus, RegionKind::tube, RegionKind::cylinder}, SCENE_FIELD(region))
@@ -1146,6 +1159,20 @@ void check_built_physics(const Scene& s, const Rules& rule) {
   if (s.sdf == SdfKind::baked)
     rule.require(s.drag == DragKind::schiller_naumann, {"geometry.sdf", "particles.drag"},
                  "the baked SDF runs with drag = \"schiller-naumann\"");
+  if (s.lift != LiftKind::none) {
+    // The analytic field's shear is all in steps between plug flows (gas_analytic.hpp): no vorticity
+    // a lift could be computed from. The lift's reaction on the gas is not deposited (two-way).
+    rule.require(s.gas == GasKind::lattice && s.lattice.interpolation == GasInterpolation::trilinear,
+                 {"forces.lift", "gas.model", "lattice.interpolation"},
+                 "lift needs the lattice gas with interpolation = \"trilinear\" (its vorticity; the analytic field's "
+                 "plug flows have no shear but steps)");
+    rule.require(s.lattice.coupling != Coupling::two_way, {"forces.lift", "lattice.coupling"},
+                 "lift runs with coupling = \"frozen\" or \"transient\" (its reaction on the gas is not deposited)");
+    rule.require(s.drag == DragKind::schiller_naumann && s.integrator == IntegratorKind::exponential &&
+                     s.sdf == SdfKind::analytic,
+                 {"forces.lift", "particles.drag", "run.integrator", "geometry.sdf"},
+                 "lift runs with drag = \"schiller-naumann\", integrator = \"exponential\" and sdf = \"analytic\"");
+  }
   if (comparison_drag(s.drag))
     rule.require(s.integrator == IntegratorKind::exponential, {"particles.drag", "run.integrator"},
                  std::string("drag = \"") + to_string(s.drag) + "\" runs with integrator = \"exponential\"");

@@ -27,6 +27,7 @@ inline bool comparison_drag(DragKind d) {
   return d == DragKind::morsi_alexander || d == DragKind::sphere || d == DragKind::haider_levenspiel;
 }
 enum class GasKind { analytic, quiescent, lattice };
+enum class LiftKind { none, saffman_mei };
 enum class Coupling { frozen, transient, two_way };
 enum class BounceBack { interpolated, simple };
 enum class CollisionKind { trt, regularized };
@@ -136,6 +137,9 @@ struct Scene {
   double sphericity = 1.0;          // Haider-Levenspiel drag only: surface of the equal-volume sphere / surface
   double gravity = 9.81;            // m/s^2, along -z
 
+  // [forces]: what acts on a particle beyond drag, gravity and the walls (off unless asked for)
+  LiftKind lift = LiftKind::none;   // shear lift (kernels/lift_forces.hpp)
+
   // [injection]
   RegionKind region = RegionKind::annulus;
   double region_z_min = 0.0;        // m; 0 with z_max 0: the lower half of the tube length
@@ -214,6 +218,7 @@ const char* to_string(Precision);
 const char* to_string(IntegratorKind);
 const char* to_string(DragKind);
 const char* to_string(GasKind);
+const char* to_string(LiftKind);
 const char* to_string(Coupling);
 const char* to_string(BounceBack);
 const char* to_string(CollisionKind);
