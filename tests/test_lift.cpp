@@ -64,6 +64,39 @@ double engine_lift(double d, double slip, double shear) {
   return read(p).p[0].v.z / dt;
 }
 
+using HandLattice = GasLattice<double, LatticeTrilinear, Kokkos::DefaultExecutionSpace::memory_space>;
+
+// A cube of n^3 fluid cells of size dx at the origin (but the cell `solid`, if >= 0), its
+// velocity field(x, y, z) at the cell centres, sampled as the particles' lattice gas is.
+template <class Field>
+HandLattice hand_made_lattice(int n, double dx, int solid, const Field& field) {
+  using Mem = Kokkos::DefaultExecutionSpace::memory_space;
+  HandLattice gas;
+  gas.dims = LatticeDims{n, n, n};
+  const int cells = int(gas.dims.ncell());
+  gas.ox = gas.oy = gas.oz = 0.0;
+  gas.inv_dx = 1.0 / dx;
+  gas.occ = TubeOcclusion<double>::none();
+  Kokkos::View<std::uint8_t*, Mem> flags("flags", cells);
+  auto hf = Kokkos::create_mirror_view(flags);
+  for (int c = 0; c < cells; ++c) hf(c) = c == solid ? lattice_solid : lattice_bulk;
+  Kokkos::deep_copy(flags, hf);
+  gas.flags = flags;
+  gas.vel = decltype(gas.vel)("vel", cells);
+  auto hv = Kokkos::create_mirror_view(gas.vel);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int c = gas.dims.index(i, j, k);
+        const Vec3<double> u = field((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx);
+        hv(c, 0) = u.x;
+        hv(c, 1) = u.y;
+        hv(c, 2) = u.z;
+      }
+  Kokkos::deep_copy(gas.vel, hv);
+  return gas;
+}
+
 }  // namespace
 
 TEST_CASE("Saffman-Mei lift in a linear shear flow is Saffman's force, and Mei's at finite Re_p", "[lift][push]") {
@@ -118,28 +151,9 @@ TEST_CASE("Saffman-Mei lift in float agrees with double", "[lift][float]") {
 // at points inside cells and on a cell centre, away from the lattice's edges.
 TEST_CASE("the lattice gas's vorticity is the curl of the field it interpolates", "[lift][lattice]") {
   using Mem = Kokkos::DefaultExecutionSpace::memory_space;
-  const double G = 37.0, W = -11.0, dx = 2e-3;
-  GasLattice<double, LatticeTrilinear, Mem> gas;
-  gas.dims = LatticeDims{10, 10, 10};
-  const int n = int(gas.dims.ncell());
-  gas.ox = gas.oy = gas.oz = 0.0;
-  gas.inv_dx = 1.0 / dx;
-  gas.occ = TubeOcclusion<double>::none();
-  Kokkos::View<std::uint8_t*, Mem> flags("flags", n);
-  Kokkos::deep_copy(flags, std::uint8_t(lattice_bulk));
-  gas.flags = flags;
-  gas.vel = decltype(gas.vel)("vel", n);
-  auto hv = Kokkos::create_mirror_view(gas.vel);
-  for (int k = 0; k < 10; ++k)
-    for (int j = 0; j < 10; ++j)
-      for (int i = 0; i < 10; ++i) {
-        const int c = gas.dims.index(i, j, k);
-        const double x = (i + 0.5) * dx, y = (j + 0.5) * dx, z = (k + 0.5) * dx;
-        hv(c, 0) = G * z - W * y;
-        hv(c, 1) = W * x;
-        hv(c, 2) = 0.0;
-      }
-  Kokkos::deep_copy(gas.vel, hv);
+  const double G = 37.0, W = -11.0;
+  const HandLattice gas =
+      hand_made_lattice(10, 2e-3, -1, [&](double x, double y, double z) { return Vec3<double>{G * z - W * y, W * x, 0.0}; });
   Kokkos::View<double* [3], Mem> out("curl", 3);
   const Vec3<double> p0{0.0101, 0.0093, 0.0077}, p1{0.005, 0.005, 0.005}, p2{0.0149, 0.0031, 0.0132};
   Kokkos::parallel_for(
@@ -163,30 +177,9 @@ TEST_CASE("the lattice gas's vorticity is the curl of the field it interpolates"
 TEST_CASE("beside a solid cell the lattice's vorticity is the curl of what it samples", "[lift][lattice]") {
   using Mem = Kokkos::DefaultExecutionSpace::memory_space;
   const double dx = 1e-3;
-  GasLattice<double, LatticeTrilinear, Mem> gas;
-  gas.dims = LatticeDims{6, 6, 6};
-  const int n = int(gas.dims.ncell());
-  gas.ox = gas.oy = gas.oz = 0.0;
-  gas.inv_dx = 1.0 / dx;
-  gas.occ = TubeOcclusion<double>::none();
-  Kokkos::View<std::uint8_t*, Mem> flags("flags", n);
-  auto hf = Kokkos::create_mirror_view(flags);
-  for (int c = 0; c < n; ++c) hf(c) = lattice_bulk;
-  hf(gas.dims.index(3, 3, 3)) = lattice_solid;
-  Kokkos::deep_copy(flags, hf);
-  gas.flags = flags;
-  gas.vel = decltype(gas.vel)("vel", n);
-  auto hv = Kokkos::create_mirror_view(gas.vel);
-  for (int k = 0; k < 6; ++k)
-    for (int j = 0; j < 6; ++j)
-      for (int i = 0; i < 6; ++i) {
-        const int c = gas.dims.index(i, j, k);
-        const double x = (i + 0.5) * dx, y = (j + 0.5) * dx, z = (k + 0.5) * dx;
-        hv(c, 0) = std::sin(900.0 * y) + 2e3 * z * z;
-        hv(c, 1) = 3e6 * x * z;
-        hv(c, 2) = std::cos(700.0 * x) - 5e2 * y;
-      }
-  Kokkos::deep_copy(gas.vel, hv);
+  const HandLattice gas = hand_made_lattice(6, dx, LatticeDims{6, 6, 6}.index(3, 3, 3), [](double x, double y, double z) {
+    return Vec3<double>{std::sin(900.0 * y) + 2e3 * z * z, 3e6 * x * z, std::cos(700.0 * x) - 5e2 * y};
+  });
   // in the stencil of the solid cell's centre (3.5 dx on each axis), off the cell boundaries
   const Vec3<double> p{3.23e-3, 3.71e-3, 3.38e-3};
   const double h = 1e-5 * dx;
