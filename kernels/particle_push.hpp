@@ -154,6 +154,14 @@ KOKKOS_INLINE_FUNCTION Real rest_threshold(Real rest_speed, Real fn) {
   return -fn > g0 ? rest_speed * kmath::sqrt(-fn / g0) : rest_speed;
 }
 
+// The gas velocity at x, and with WithCurl its vorticity into curl. A function of its own: nvcc
+// refuses a device lambda's first use of a captured variable (gas) inside an if constexpr.
+template <bool WithCurl, class Gas, class Real>
+KOKKOS_INLINE_FUNCTION Vec3<Real> gas_sample(const Gas& gas, const Vec3<Real>& x, Vec3<Real>& curl) {
+  if constexpr (WithCurl) return gas.velocity_and_vorticity(x, curl);
+  else return (void)curl, gas.velocity(x);
+}
+
 template <bool Rotation, class Exec, class Real, class Mem, class Drag, class Integrator, class Bed, class Gas,
           class Walls, class Recorder, class Tracker>
 PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& bed, const Gas& gas,
@@ -177,9 +185,8 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
     Vec3<Real> xs{x(i), y(i), z(i)};
     Vec3<Real> v{vx(i), vy(i), vz(i)};
     // With lift, the gas's vorticity from the same gather (lift_forces.hpp).
-    Vec3<Real> u, curl_u{Real(0), Real(0), Real(0)};
-    if constexpr (lift_of<Drag>::on) u = gas.velocity_and_vorticity(xs, curl_u);
-    else u = gas.velocity(xs);
+    Vec3<Real> curl_u{Real(0), Real(0), Real(0)};
+    Vec3<Real> u = gas_sample<lift_of<Drag>::on>(gas, xs, curl_u);
     const Real inv_tau_p = mu18 / (P.particle_density * d * d);
     Real lambda = drag.rate(norm(u - v), d, inv_tau_p, P.fluid);
     if constexpr (Integrator::midpoint) {
