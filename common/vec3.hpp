@@ -1,8 +1,13 @@
-// vec3.hpp: the small device-callable 3-vector every layer uses (geometry, kernels, engine).
+// vec3.hpp: the small device-callable 3-vector every layer uses (geometry, kernels, engine), and pi.
 #pragma once
 #include "kokkos_compat.hpp"
 
 namespace spoutflow {
+
+namespace detail {   // not spoutflow::pi: code that uses namespace spoutflow keeps its own pi
+template <class Real>
+KOKKOS_INLINE_FUNCTION constexpr Real pi() { return Real(3.14159265358979323846); }
+}  // namespace detail
 
 template <class Real>
 struct Vec3 {

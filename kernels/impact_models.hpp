@@ -62,9 +62,6 @@ constexpr int rough_max_tries = 16;
 constexpr int rough_draws_per_try = 2;
 constexpr int rough_draw_budget = rough_max_tries * rough_draws_per_try;  // 32
 
-template <class Real>
-KOKKOS_INLINE_FUNCTION constexpr Real pi() { return Real(3.14159265358979323846); }
-
 // Machine epsilon without std::numeric_limits (not callable from device code everywhere).
 template <class Real>
 KOKKOS_INLINE_FUNCTION constexpr Real epsilon() {

@@ -101,6 +101,19 @@ inline std::vector<HostParticle<double>> fast_cloud(std::size_t n, double speed,
   return out;
 }
 
+// Every wall with e_n = 0.7 and Coulomb friction mu (the hard-sphere law without Walton's beta0):
+// the sustained-contact tests.
+inline WallModelSet<double> friction_walls(double mu) {
+  WallModel<double> m{};
+  m.normal = NormalLaw::fixed;
+  m.tangential = TangentialLaw::friction;
+  m.e_n = 0.7;
+  m.friction = mu;
+  WallModelSet<double> walls{};
+  for (auto& w : walls.wall) w = m;
+  return walls;
+}
+
 // A tall bed, so free-flight tests never meet a wall.
 inline SpoutBedParams tall_bed(double height) {
   SpoutBedParams g;

@@ -12,6 +12,7 @@
 #include "lift_forces.hpp"
 #include "push_harness.hpp"
 #include "scene.hpp"
+#include "scene_harness.hpp"
 #include "simulation.hpp"
 
 using namespace spoutflow;
@@ -206,29 +207,21 @@ TEST_CASE("beside a solid cell the lattice's vorticity is the curl of what it sa
 
 TEST_CASE("forces.lift is refused where it is not built, with the keys named", "[lift][scene]") {
   const std::string analytic = std::string(SPOUTFLOW_SOURCE_DIR) + "/scenes/wurster_analytic.toml";
-  auto refusal = [](Scene s) {
-    try {
-      validate_scene(s);
-    } catch (const SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   Scene s = load_scene(analytic);
   s.lift = LiftKind::saffman_mei;
-  const std::string on_analytic = refusal(s);
+  const std::string on_analytic = validation_error(s);
   CHECK(on_analytic.find("forces.lift") != std::string::npos);
   CHECK(on_analytic.find("gas.model") != std::string::npos);
   s.gas = GasKind::lattice;
-  CHECK(refusal(s).empty());
+  CHECK(validation_error(s).empty());
   s.lattice.coupling = Coupling::two_way;
-  CHECK(refusal(s).find("lattice.coupling") != std::string::npos);
+  CHECK(validation_error(s).find("lattice.coupling") != std::string::npos);
   s.lattice.coupling = Coupling::transient;
   s.sdf = SdfKind::baked;
-  CHECK(refusal(s).find("geometry.sdf") != std::string::npos);
+  CHECK(validation_error(s).find("geometry.sdf") != std::string::npos);
   s.sdf = SdfKind::analytic;
   s.drag = DragKind::morsi_alexander;
-  CHECK(refusal(s).find("particles.drag") != std::string::npos);
+  CHECK(validation_error(s).find("particles.drag") != std::string::npos);
 }
 
 // End to end on a small frozen lattice (particles started in the tube): the lift moves the

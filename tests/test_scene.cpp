@@ -13,12 +13,14 @@
 #include <vector>
 
 #include "scene.hpp"
+#include "scene_harness.hpp"
 
 #ifndef SPOUTFLOW_SOURCE_DIR
 #define SPOUTFLOW_SOURCE_DIR "."
 #endif
 
 using namespace spoutflow;
+using spoutflow::test::validation_error;
 using Catch::Matchers::Contains;
 
 namespace {
@@ -27,15 +29,6 @@ namespace {
 std::string rejection(const std::string& text, const std::string& source = "bad.toml") {
   try {
     (void)parse_scene(text, source);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-std::string validation_error(const Scene& s) {
-  try {
-    validate_scene(s);
   } catch (const SceneError& e) {
     return e.what();
   }

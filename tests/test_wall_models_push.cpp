@@ -532,13 +532,7 @@ TEST_CASE("Coulomb contact on a curved wall: a core sliding round the vessel wal
   // Without the curvature term in the normal forcing the contact would have N = 0: no friction
   // (and no sustained contact at all, only grazing impacts).
   const double d = 1e-3, r = 0.5 * d, rho = 0.075 - r, mu = 0.3, v0 = 1.0, dt = 1e-3;
-  WallModel<double> m{};
-  m.normal = NormalLaw::fixed;
-  m.tangential = TangentialLaw::friction;
-  m.e_n = 0.7;
-  m.friction = mu;
-  WallModelSet<double> walls{};
-  for (auto& w : walls.wall) w = m;
+  const WallModelSet<double> walls = friction_walls(mu);
   const SpoutBed<double> bed(SpoutBedParams{});
   const QuiescentGas<double> gas;
   ParticleStore<double> p(1);
