@@ -141,9 +141,12 @@ struct IntegratorExponentialMidpoint {
 //    now: it keeps the angular momentum about the contact point, so a sphere launched sliding at
 //    v0 without spin rolls on at exactly (5/7) v0. Rolling needs the friction
 //    f = -(2/7)(G_t + kappa v_t) (G: tangential forcing, kappa: the spin relaxation rate of the
-//    Stokes torque), held while |f| <= mu N: then dv_t/dt = (5/7)(lambda (u_t - v_t) + a_t) -
+//    gas torque), held while |f| <= mu N: then dv_t/dt = (5/7)(lambda (u_t - v_t) + a_t) -
 //    (2/7) kappa v_t, an exponential segment with rate (5 lambda + 2 kappa)/7, and
 //    omega = (omega.n) n e^-kappa t + n x v_t / R. Beyond the limit the sphere slides along G.
+//    With Magnus lift the gas torque relaxes omega to wf = curl(u)/2 instead of 0: f becomes
+//    -(2/7)(G_t + kappa (v_t - R wf x n)), dv_t/dt gains +(2/7) kappa R wf x n, and omega.n relaxes
+//    to wf.n.
 // The friction direction is frozen over a segment (like u and lambda), which makes each case an
 // ordinary segment with a constant added acceleration: no sign flips, stable for any dt. Rolling
 // resistance and the friction torque about n (pivoting) are not modelled: a sphere is never held
@@ -156,17 +159,18 @@ enum : int { spin_free = 0, spin_sliding = 1, spin_rolling = 2 };
 template <class Real>
 struct SpinPath {
   Vec3<Real> w0{}, c{}, n{};   // omega at the segment start; c: constant friction torque / I; n: wall normal
+  Vec3<Real> wf{};             // the spin the gas torque relaxes to: half its vorticity (Magnus lift only)
   Real kappa = 0, inv_r = 0;   // spin relaxation rate (1/s); 1/R
   int mode = spin_free;
-  // v: the particle velocity at t (rolling ties omega to it).
+  // v: the particle velocity at t (rolling ties omega to it). d omega/dt = kappa (wf - omega) + c.
   KOKKOS_INLINE_FUNCTION Vec3<Real> at(Real t, const Vec3<Real>& v) const {
     const Real decay = kmath::exp(-kappa * t);
-    if (mode == spin_rolling) return n * (dot(w0, n) * decay) + cross(n, v) * inv_r;
-    Vec3<Real> w = w0 * decay;
+    if (mode == spin_rolling) return n * (dot(w0 - wf, n) * decay + dot(wf, n)) + cross(n, v) * inv_r;
+    Vec3<Real> w = wf + (w0 - wf) * decay;
     if (mode == spin_sliding) {
       Real p1, p2;
       phi12(kappa * t, p1, p2);
-      w += c * (t * p1);   // d omega/dt = -kappa omega + c
+      w += c * (t * p1);   // d omega/dt = kappa (wf - omega) + c
     }
     return w;
   }
@@ -184,8 +188,8 @@ KOKKOS_INLINE_FUNCTION Segment constrained_segment(const Vec3<Real>& x, const Ve
 // coefficient mu (0: frictionless), over at most T seconds, from x with velocity v; u, a, lambda
 // as for free flight; curv is what the wall's curvature adds to the normal forcing along the
 // slide (-v_t^2/R on a concave wall: the normal force, and so the friction, grows by v_t^2/R).
-// With Rotation, spin.w0, spin.kappa and spin.inv_r hold the spin at x, its
-// relaxation rate and 1/R on entry; spin is left describing omega along the returned segment.
+// With Rotation, spin.w0, spin.kappa, spin.wf and spin.inv_r hold the spin at x, its
+// relaxation rate and target, and 1/R on entry; spin is left describing omega along the returned segment.
 template <bool Rotation, class Segment, class Real>
 KOKKOS_INLINE_FUNCTION Segment contact_segment(const Vec3<Real>& x, const Vec3<Real>& v, const Vec3<Real>& n,
                                                const Vec3<Real>& u, const Vec3<Real>& a, Real lambda, Real mu,
@@ -216,8 +220,10 @@ KOKKOS_INLINE_FUNCTION Segment contact_segment(const Vec3<Real>& x, const Vec3<R
     const Segment seg = constrained_segment<Segment>(x, vt, u, a + f, lambda, n);
     Real p1, p2;
     phi12(kappa * T, p1, p2);
-    // slip at T: v_t(T) - R omega(T) x n, omega(T) x n = (omega x n) e^-kappa T - (5/(2R)) f T phi1
-    const Vec3<Real> slip_T = seg.velocity(T) - cross(w, n) * (r * kmath::exp(-kappa * T)) + f * (Real(2.5) * T * p1);
+    // slip at T: v_t(T) - R omega(T) x n,
+    // omega(T) x n = (wf x n) + ((omega - wf) x n) e^-kappa T - (5/(2R)) f T phi1
+    const Vec3<Real> slip_T = seg.velocity(T) - cross(spin.wf, n) * r - cross(w - spin.wf, n) * (r * kmath::exp(-kappa * T)) +
+                              f * (Real(2.5) * T * p1);
     if (dot(slip_T, slip) > Real(0)) {   // still slipping the same way at the end
       spin.mode = spin_sliding;
       spin.c = cross(n, f) * (Real(-2.5) * spin.inv_r);
@@ -228,13 +234,16 @@ KOKKOS_INLINE_FUNCTION Segment contact_segment(const Vec3<Real>& x, const Vec3<R
     w -= cross(n, J) * (Real(2.5) * spin.inv_r);
     spin.w0 = w;
   }
+  // Rolling (v_t = R omega x n) needs the friction f = -(2/7) H; the gas torque kappa (wf - omega)
+  // adds kappa (v_t - R wf x n) to H.
+  const Vec3<Real> wf_t = cross(spin.wf, n) * (r * kappa);
   Vec3<Real> H = lambda * (u - vt) + a;
-  H = H - n * dot(H, n) + vt * kappa;
+  H = H - n * dot(H, n) + vt * kappa - wf_t;
   const Real Hm = norm(H);
   if (Real(2.0 / 7.0) * Hm <= muN) {   // friction can keep it rolling
     spin.mode = spin_rolling;
     spin.n = n;
-    return constrained_segment<Segment>(x, vt, u, a * Real(5.0 / 7.0) - u * (Real(2.0 / 7.0) * kappa),
+    return constrained_segment<Segment>(x, vt, u, a * Real(5.0 / 7.0) - u * (Real(2.0 / 7.0) * kappa) + wf_t * Real(2.0 / 7.0),
                                         (Real(5) * lambda + Real(2) * kappa) / Real(7), n);
   }
   const Vec3<Real> f = H * (-muN / Hm);   // slip starts along H

@@ -19,6 +19,7 @@
 // far from walls, most of the draft tube and fountain).
 #pragma once
 #include <cstdint>
+#include <stdexcept>
 #include "counter_rng.hpp"
 #include "drag_laws.hpp"
 #include "impact_models.hpp"
@@ -196,12 +197,10 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
       u = gas.velocity(xm);
       lambda = drag.rate(norm(u - half.velocity(Real(0.5) * P.dt)), d, inv_tau_p, P.fluid);
     }
-    // Body acceleration of the step: gravity with buoyancy, and the lift when the drag law
-    // carries one (lift_forces.hpp), from the slip and the gas vorticity at the step's start.
-    Vec3<Real> accel = P.accel;
-    if constexpr (lift_of<Drag>::on) accel += drag.lift.acceleration(u - v, curl_u, d, P.particle_density, P.fluid);
     // Spin relaxes by the Stokes torque T = pi mu d^3 (Omega_f - omega) (docs/physics.md 3.5, low Re_r),
-    // i.e. at the rate (10/3)/tau_p; the analytic fields carry no vorticity (Omega_f = 0).
+    // i.e. at the rate (10/3)/tau_p, towards Omega_f = 0: without Magnus lift the gas vorticity is
+    // not sampled. With it (lift_forces.hpp), towards curl(u)/2 with the rotational drag torque of
+    // Dennis et al. at the step's start, frozen over the step like the drag rate.
     // spin.w0 is omega at the start of the current segment; spin.at(t, v) is omega along it.
     SpinPath<Real> spin;
     if (Rotation) {
@@ -209,6 +208,15 @@ PushTally push(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& b
       spin.kappa = Drag::has_fluid ? Real(10.0 / 3.0) * inv_tau_p : Real(0);
       spin.inv_r = Real(1) / r;
     }
+    if constexpr (lift_of<Drag>::spins) {
+      spin.wf = curl_u * Real(0.5);
+      spin.kappa = drag.lift.spin_rate(norm(spin.wf - spin.w0), d, P.particle_density, P.fluid);
+    }
+    // Body acceleration of the step: gravity with buoyancy, and the lift when the drag law
+    // carries one (lift_forces.hpp), from the slip, the gas vorticity and the spin at the step's start.
+    Vec3<Real> accel = P.accel;
+    if constexpr (lift_of<Drag>::on)
+      accel += drag.lift.acceleration(u - v, curl_u, spin.w0, d, P.particle_density, P.fluid);
 
     Segment seg(xs, v, u, accel, lambda);
     Real remaining = P.dt;   // length of the current segment
@@ -397,7 +405,8 @@ struct NoPushHook {
 };
 
 // One time step for all particles. Spin is tracked only when the particles carry it (a wall
-// model with friction is in the scene) and the wall type can change it; otherwise the kernel
+// model with friction is in the scene) and the wall type can change it, or the Magnus lift
+// needs it (then always); otherwise the kernel
 // is instantiated without a single spin operation. Bed: SpoutBed (analytic SDF) or BakedBed.
 // `hook(i, x)` is called inside the kernel for every particle still active after the step, with
 // its new position (the circulation tracker of run_statistics.hpp, so that it needs no second
@@ -407,7 +416,11 @@ template <class Exec, class Real, class Mem, class Drag, class Integrator, class
 PushTally push_particles(const Exec& exec, const ParticleStore<Real, Mem>& p, const Bed& bed,
                          const Gas& gas, const Drag& drag, const Integrator& /*integrator*/, const Walls& walls,
                          const PushParams<Real>& prm, const Recorder& rec = Recorder(), const Hook& hook = Hook()) {
-  if constexpr (Walls::can_spin) {
+  if constexpr (lift_of<Drag>::spins) {
+    // Magnus lift: the spin is carried whatever the walls (fixed walls leave it unchanged).
+    if (!p.has_rotation()) throw std::invalid_argument("push_particles: Magnus lift needs particles that carry spin");
+    return push_detail::push<true, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, hook, prm);
+  } else if constexpr (Walls::can_spin) {
     if (p.has_rotation())
       return push_detail::push<true, Exec, Real, Mem, Drag, Integrator>(exec, p, bed, gas, drag, walls, rec, hook, prm);
   }

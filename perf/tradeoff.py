@@ -116,9 +116,13 @@ def main():
         text = base + f'[walls.default]\nmodel = "{model}"\n[walls.distributor]\nmodel = "{model}"\n' + frozen
         model_rows.append((model, metrics(run(args.cli, text, os.path.join(args.work, "model-" + model), args))))
     # forces beyond drag and gravity (physics, like the wall models: the change is the force's effect)
-    forces = [("Saffman-Mei shear lift", '[forces]\nlift = "saffman-mei"\n')]
-    force_rows = [(name, metrics(run(args.cli, base + knob + frozen, os.path.join(args.work, "force-" + name.split()[0]), args)))
-                  for name, knob in forces]
+    hard_sphere = '[walls.default]\nmodel = "hard-sphere"\n[walls.distributor]\nmodel = "hard-sphere"\n'
+    forces = [("Saffman-Mei shear lift", '[forces]\nlift = "saffman-mei"\n'),
+              ("Magnus lift (Oesterle-Bui Dinh)", '[forces]\nmagnus = "oesterle-bui-dinh"\n'),
+              ("Saffman-Mei + Magnus", '[forces]\nlift = "saffman-mei"\nmagnus = "oesterle-bui-dinh"\n'),
+              ("Magnus, hard-sphere walls (vs the hard-sphere row)", '[forces]\nmagnus = "oesterle-bui-dinh"\n' + hard_sphere)]
+    force_rows = [(name, metrics(run(args.cli, base + knob + frozen, os.path.join(args.work, f"force-{k}"), args)))
+                  for k, (name, knob) in enumerate(forces)]
     wall = time.time() - t0
 
     def line(name, m):
@@ -145,7 +149,10 @@ def main():
     md += [line(n, m) for n, m in rows]
     md += ["", "## Wall-impact models (physics, not fidelity: the change is the model's effect, not an error)", "", head]
     md += [line(n, m) for n, m in model_rows]
-    md += ["", "## Forces (physics, not fidelity: the change is the force's effect, with its cost)", "", head]
+    md += ["", "## Forces (physics, not fidelity: the change is the force's effect, with its cost)", "",
+           "The flagship's walls have fixed coefficients: with Magnus lift its particles spin only as the gas's "
+           "vorticity spins them. The last row has friction walls that spin them at each impact; its effect is "
+           "its difference from the hard-sphere row of the wall-model table, not from the reference.", "", head]
     md += [line(n, m) for n, m in force_rows]
     floor = max(rel(N["tube"], R["tube"]), 1e-9)
     ok = [(n, m) for n, m in rows if rel(m["tube"], R["tube"]) <= 2 * floor and m["inside"] == 0 and m["errors"] == 0]

@@ -7,7 +7,7 @@ add_executable(spoutflow_tests test_main.cpp test_scene.cpp test_sdf.cpp test_pu
                test_lattice.cpp test_lattice_exact.cpp test_lattice_run.cpp test_steady_state.cpp test_lattice_walls.cpp test_scene_setup.cpp test_messages.cpp
                test_output_folder.cpp test_sweep.cpp test_one_pass.cpp test_fit.cpp test_drag_laws.cpp test_field_average.cpp
                test_lattice_regularized.cpp test_lattice_cavity.cpp test_lattice_jet.cpp test_ranks.cpp
-               test_lattice_slabs.cpp test_lift.cpp)
+               test_lattice_slabs.cpp test_lift.cpp test_magnus.cpp)
 # the validation cases shared with perf/ (perf/lattice_case.hpp, cavity_flow.hpp, free_jet.hpp, shear_layer.hpp)
 target_include_directories(spoutflow_tests PRIVATE ${PROJECT_SOURCE_DIR}/perf)
 target_link_libraries(spoutflow_tests PRIVATE spoutflow_engine Catch2::Catch2)

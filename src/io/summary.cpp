@@ -261,7 +261,7 @@ std::string summary_json(const RunResult& r) {
   o << "},\n";
   o << "  \"seed\": " << r.seed << ",\n";
   o << "  \"precision\": " << quoted(r.precision) << ",\n  \"integrator\": " << quoted(r.integrator)
-    << ",\n  \"drag\": " << quoted(r.drag) << ",\n  \"lift\": " << quoted(r.lift) << ",\n  \"gas\": " << quoted(r.gas) << ",\n";
+    << ",\n  \"drag\": " << quoted(r.drag) << ",\n  \"lift\": " << quoted(r.lift) << ",\n  \"magnus\": " << quoted(r.magnus) << ",\n  \"gas\": " << quoted(r.gas) << ",\n";
   o << "  \"wall_path\": " << quoted(r.walls) << ",\n  \"rotation\": " << (r.rotation ? "true" : "false") << ",\n";
   o << "  \"particles\": " << r.particles << ",\n  \"steps\": " << r.steps << ",\n";
   o << "  \"restart_step\": " << r.restart_step << ",\n";   // the checkpoint's step a restart continued from; 0: fresh
@@ -513,6 +513,7 @@ void print_summary(const RunResult& r, std::ostream& os) {
                 r.precision.c_str(), r.integrator.c_str());
   os << line;
   if (r.lift != "none") os << "lift " << r.lift << " (forces.lift)\n";
+  if (r.magnus != "none") os << "magnus " << r.magnus << " (forces.magnus; spin relaxed by the gas torque)\n";
   std::snprintf(line, sizeof line, "backend %s x %d   %.3g particle-steps/s   %.2f s wall   %llu B/particle%s\n",
                 r.backend.c_str(), r.threads, r.particle_steps_per_second, r.wall_seconds,
                 (unsigned long long)r.bytes_per_particle, r.rotation ? "   (spin tracked)" : "");

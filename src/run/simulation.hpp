@@ -171,7 +171,8 @@ struct RunResult {
   double rank_messages_per_step = 0.0;      // point-to-point messages (halos) per step, the first rank
   std::uint64_t seed = 0;
   std::string precision, integrator, drag, gas, walls;   // walls: "fixed" fast path or "models"
-  std::string lift = "none";                              // the lift force ([forces] lift)
+  std::string lift = "none";                              // the shear lift ([forces] lift)
+  std::string magnus = "none";                            // the Magnus lift ([forces] magnus)
   bool rotation = false;
   std::int64_t particles = 0, steps = 0;
   double measured_time = 0.0;           // s of simulated time after the warm-up (impact rates are per this)

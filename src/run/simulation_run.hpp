@@ -196,7 +196,8 @@ void finish_result(const Scene& s, const ParticleStore<Real>& p, const RunStatis
   res.precision = to_string(s.precision);
   res.integrator = Integrator::name;
   res.drag = Drag::name;
-  res.lift = lift_of<Drag>::name;
+  res.lift = lift_of<Drag>::on ? to_string(s.lift) : "none";   // the dispatch ran the scene's lift (pick_physics)
+  res.magnus = lift_of<Drag>::spins ? to_string(s.magnus) : "none";
   res.gas = to_string(s.gas);
   res.walls = Walls::can_spin ? "models" : "fixed";
   res.rotation = rotation;
@@ -595,10 +596,12 @@ auto pick_bed(const Job& job, const Walls& walls, bool rot) {
 
 template <class Real, class Drag, class Integrator, class Job>
 auto pick_walls(const Job& job) {
-  // All walls on fixed coefficients: the cheap FixedRestitution path, no spin arrays at all.
-  if (all_walls_fixed(job.scene)) return pick_bed<Real, Drag, Integrator>(job, fixed_walls<Real>(job.scene), false);
+  // All walls on fixed coefficients: the cheap FixedRestitution path, no spin arrays at all (but
+  // with Magnus lift, whose particles carry spin whatever the walls).
+  constexpr bool spins = lift_of<Drag>::spins;
+  if (all_walls_fixed(job.scene)) return pick_bed<Real, Drag, Integrator>(job, fixed_walls<Real>(job.scene), spins);
   const WallModelSet<Real> models = wall_model_set<Real>(job.scene);
-  return pick_bed<Real, Drag, Integrator>(job, models, models.any_rotation());
+  return pick_bed<Real, Drag, Integrator>(job, models, spins || models.any_rotation());
 }
 
 template <class Real, class Drag, class Job>
@@ -626,6 +629,9 @@ auto pick_physics(const Job& job) {
     case DragKind::sphere: return pick_integrator<Real, DragSphere>(job);
     case DragKind::haider_levenspiel: return pick_integrator<Real, DragHaiderLevenspiel>(job);
     case DragKind::schiller_naumann:
+      // Magnus with or without the shear lift: one instantiation (LiftMagnus::saffman)
+      if (job.scene.magnus == MagnusKind::oesterle_bui_dinh)
+        return pick_integrator<Real, WithLift<DragSchillerNaumann, LiftMagnus>>(job);
       if (job.scene.lift == LiftKind::saffman_mei)
         return pick_integrator<Real, WithLift<DragSchillerNaumann, LiftSaffmanMei>>(job);
       break;

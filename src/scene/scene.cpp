@@ -94,6 +94,13 @@ const char* to_string(LiftKind k) {
   }
   return "?";
 }
+const char* to_string(MagnusKind k) {
+  switch (k) {
+    case MagnusKind::none: return "none";
+    case MagnusKind::oesterle_bui_dinh: return "oesterle-bui-dinh";
+  }
+  return "?";
+}
 const char* to_string(Coupling k) {
   switch (k) {
     case Coupling::frozen: return "frozen";
@@ -676,6 +683,10 @@ const std::vector<Section>& schema() {
              choice("lift", {LiftKind::none, LiftKind::saffman_mei}, SCENE_FIELD(lift))
                  .means("shear lift (docs/physics.md 3.8): none, or saffman-mei (Saffman 1965 with Mei's 1992 "
                         "finite-Re_p correction) from the lattice gas's vorticity"),
+             choice("magnus", {MagnusKind::none, MagnusKind::oesterle_bui_dinh}, SCENE_FIELD(magnus))
+                 .means("Magnus lift (docs/physics.md 3.9): none, or oesterle-bui-dinh (1998, with the Rubinow-Keller "
+                        "limit); every particle then carries spin, relaxed towards half the lattice gas's vorticity by "
+                        "the rotational drag torque of Dennis et al. (1980)"),
          }},
         {"injection",
          {
@@ -1147,6 +1158,22 @@ double outer_radius_at(const SpoutBedParams& g, double z) {
   return rb + (rv - rb) * std::min(z, g.cone_height) / g.cone_height;
 }
 
+// A lift force ([forces] lift or magnus, kernels/lift_forces.hpp) is built on one combination.
+// The analytic field's shear is all in steps between plug flows (gas_analytic.hpp): no vorticity
+// a lift could be computed from. The lift's reaction on the gas is not deposited (two-way).
+void require_lift_built(const Scene& s, const Rules& rule, const std::string& key, const std::string& name) {
+  rule.require(s.gas == GasKind::lattice && s.lattice.interpolation == GasInterpolation::trilinear,
+               {key, "gas.model", "lattice.interpolation"},
+               name + " needs the lattice gas with interpolation = \"trilinear\" (its vorticity; the analytic field's "
+                      "plug flows have no shear but steps)");
+  rule.require(s.lattice.coupling != Coupling::two_way, {key, "lattice.coupling"},
+               name + " runs with coupling = \"frozen\" or \"transient\" (its reaction on the gas is not deposited)");
+  rule.require(s.drag == DragKind::schiller_naumann && s.integrator == IntegratorKind::exponential &&
+                   s.sdf == SdfKind::analytic,
+               {key, "particles.drag", "run.integrator", "geometry.sdf"},
+               name + " runs with drag = \"schiller-naumann\", integrator = \"exponential\" and sdf = \"analytic\"");
+}
+
 // The drag law, gas, SDF and integrator combinations the run dispatch builds (pick_physics in
 // src/run/simulation_run.hpp). Every drag law is a push instantiation per integrator and wall
 // kind: the comparison laws come with the default integrator only (the others are for the
@@ -1159,20 +1186,8 @@ void check_built_physics(const Scene& s, const Rules& rule) {
   if (s.sdf == SdfKind::baked)
     rule.require(s.drag == DragKind::schiller_naumann, {"geometry.sdf", "particles.drag"},
                  "the baked SDF runs with drag = \"schiller-naumann\"");
-  if (s.lift != LiftKind::none) {
-    // The analytic field's shear is all in steps between plug flows (gas_analytic.hpp): no vorticity
-    // a lift could be computed from. The lift's reaction on the gas is not deposited (two-way).
-    rule.require(s.gas == GasKind::lattice && s.lattice.interpolation == GasInterpolation::trilinear,
-                 {"forces.lift", "gas.model", "lattice.interpolation"},
-                 "lift needs the lattice gas with interpolation = \"trilinear\" (its vorticity; the analytic field's "
-                 "plug flows have no shear but steps)");
-    rule.require(s.lattice.coupling != Coupling::two_way, {"forces.lift", "lattice.coupling"},
-                 "lift runs with coupling = \"frozen\" or \"transient\" (its reaction on the gas is not deposited)");
-    rule.require(s.drag == DragKind::schiller_naumann && s.integrator == IntegratorKind::exponential &&
-                     s.sdf == SdfKind::analytic,
-                 {"forces.lift", "particles.drag", "run.integrator", "geometry.sdf"},
-                 "lift runs with drag = \"schiller-naumann\", integrator = \"exponential\" and sdf = \"analytic\"");
-  }
+  if (s.lift != LiftKind::none) require_lift_built(s, rule, "forces.lift", "lift");
+  if (s.magnus != MagnusKind::none) require_lift_built(s, rule, "forces.magnus", "magnus");
   if (comparison_drag(s.drag))
     rule.require(s.integrator == IntegratorKind::exponential, {"particles.drag", "run.integrator"},
                  std::string("drag = \"") + to_string(s.drag) + "\" runs with integrator = \"exponential\"");

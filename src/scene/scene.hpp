@@ -28,6 +28,7 @@ inline bool comparison_drag(DragKind d) {
 }
 enum class GasKind { analytic, quiescent, lattice };
 enum class LiftKind { none, saffman_mei };
+enum class MagnusKind { none, oesterle_bui_dinh };
 enum class Coupling { frozen, transient, two_way };
 enum class BounceBack { interpolated, simple };
 enum class CollisionKind { trt, regularized };
@@ -138,7 +139,8 @@ struct Scene {
   double gravity = 9.81;            // m/s^2, along -z
 
   // [forces]: what acts on a particle beyond drag, gravity and the walls (off unless asked for)
-  LiftKind lift = LiftKind::none;   // shear lift (kernels/lift_forces.hpp)
+  LiftKind lift = LiftKind::none;         // shear lift (kernels/lift_forces.hpp)
+  MagnusKind magnus = MagnusKind::none;   // Magnus lift and the gas torque on spin (the same)
 
   // [injection]
   RegionKind region = RegionKind::annulus;
@@ -219,6 +221,7 @@ const char* to_string(IntegratorKind);
 const char* to_string(DragKind);
 const char* to_string(GasKind);
 const char* to_string(LiftKind);
+const char* to_string(MagnusKind);
 const char* to_string(Coupling);
 const char* to_string(BounceBack);
 const char* to_string(CollisionKind);

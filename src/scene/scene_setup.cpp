@@ -166,7 +166,8 @@ StatisticsLayout statistics_layout(const Scene& s) {
 }
 
 std::uint64_t particle_bytes(const Scene& s) {
-  const bool spin = !all_walls_fixed(s) && wall_model_set<double>(s).any_rotation();   // as the run decides it
+  // as the run decides it (pick_walls): Magnus lift, or a wall model that spins
+  const bool spin = s.magnus != MagnusKind::none || (!all_walls_fixed(s) && wall_model_set<double>(s).any_rotation());
   const std::uint64_t per = s.precision == Precision::float32 ? ParticleStore<float>::bytes_per_particle(spin)
                                                               : ParticleStore<double>::bytes_per_particle(spin);
   const std::uint64_t sort = s.sort_interval > 0 ? sort_bytes_per_particle : 0;   // the sorter's buffers, for the run

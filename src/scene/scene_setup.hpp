@@ -50,11 +50,19 @@ PushParams<Real> push_params(const Scene& s) {
   return p;
 }
 
-// The drag law of type Drag with the scene's parameters (Haider-Levenspiel: its sphericity).
+// The drag law of type Drag with the scene's parameters (Haider-Levenspiel: its sphericity; with
+// Magnus lift, whether the shear lift is on too).
 template <class Drag>
 Drag drag_law(const Scene& s) {
-  if constexpr (std::is_same_v<Drag, DragHaiderLevenspiel>) return DragHaiderLevenspiel(s.sphericity);
-  else return (void)s, Drag{};
+  if constexpr (std::is_same_v<Drag, DragHaiderLevenspiel>) {
+    return DragHaiderLevenspiel(s.sphericity);
+  } else if constexpr (lift_of<Drag>::spins) {
+    Drag d{};
+    d.lift.saffman = s.lift == LiftKind::saffman_mei;
+    return d;
+  } else {
+    return (void)s, Drag{};
+  }
 }
 
 // True when every wall uses fixed e_n, e_t without roughness: the run takes the FixedRestitution path.
