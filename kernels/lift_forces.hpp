@@ -21,7 +21,6 @@ namespace spoutflow {
 // which goes to 0 with omega_f (C_l alone does not). Saffman's result holds for Re_p << sqrt(Re_w)
 // << 1; Mei's fit extends it to Re_p ~ 100 for 0.005 < beta < 0.4 (his data's range).
 struct LiftSaffmanMei {
-  static constexpr const char* name = "saffman-mei";
   template <class Real>
   KOKKOS_INLINE_FUNCTION Vec3<Real> acceleration(const Vec3<Real>& slip, const Vec3<Real>& omega, Real d,
                                                  Real particle_density, const Fluid<Real>& g) const {
@@ -65,7 +64,6 @@ struct LiftSaffmanMei {
 // d omega/dt = kappa (curl(u)/2 - omega): 60 mu / (rho_p d^2) = (10/3) / tau_p in the Stokes range.
 // With `saffman` the shear lift is added (both from the same slip and vorticity).
 struct LiftMagnus {
-  static constexpr const char* name = "oesterle-bui-dinh";
   bool saffman = false;
 
   template <class Real>

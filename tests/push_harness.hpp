@@ -103,13 +103,14 @@ inline std::vector<HostParticle<double>> fast_cloud(std::size_t n, double speed,
 
 // Every wall with e_n = 0.7 and Coulomb friction mu (the hard-sphere law without Walton's beta0):
 // the sustained-contact tests.
-inline WallModelSet<double> friction_walls(double mu) {
-  WallModel<double> m{};
+template <class Real = double>
+WallModelSet<Real> friction_walls(double mu) {
+  WallModel<Real> m{};
   m.normal = NormalLaw::fixed;
   m.tangential = TangentialLaw::friction;
-  m.e_n = 0.7;
-  m.friction = mu;
-  WallModelSet<double> walls{};
+  m.e_n = Real(0.7);
+  m.friction = Real(mu);
+  WallModelSet<Real> walls{};
   for (auto& w : walls.wall) w = m;
   return walls;
 }

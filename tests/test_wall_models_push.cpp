@@ -295,13 +295,7 @@ struct ContactRun {
 template <class Real = double>
 ContactRun slide(double mu, double u, double v0, double d, double dt, int steps, bool spin, bool stokes = true) {
   const double x0 = 0.07;
-  WallModel<Real> m{};
-  m.normal = NormalLaw::fixed;
-  m.tangential = TangentialLaw::friction;
-  m.e_n = Real(0.7);
-  m.friction = Real(mu);
-  WallModelSet<Real> walls{};
-  for (auto& w : walls.wall) w = m;
+  const WallModelSet<Real> walls = friction_walls<Real>(mu);
   const SpoutBed<Real> bed(SpoutBedParams{});
   const UniformGas<Real> gas{{Real(u), Real(0), Real(0)}};
   ParticleStore<Real> p(1, spin);
