@@ -31,9 +31,9 @@ using Magnus = WithLift<DragSchillerNaumann, LiftMagnus>;
 struct SampledGas {
   Vec3<double> u, curl;
   KOKKOS_INLINE_FUNCTION Vec3<double> velocity(const Vec3<double>&) const { return u; }
-  KOKKOS_INLINE_FUNCTION Vec3<double> velocity_and_vorticity(const Vec3<double>&, Vec3<double>& c) const {
+  KOKKOS_INLINE_FUNCTION Vec3<double> velocity_and_vorticity(const Vec3<double>& x, Vec3<double>& c) const {
     c = curl;
-    return u;
+    return velocity(x);
   }
 };
 
